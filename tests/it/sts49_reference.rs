@@ -259,7 +259,7 @@ fn summary_of(s: &Scenario, run: &KinematicRun, torques: bool) -> Summary {
     let traj = run.trajectory();
     let mut series = RunSeries::from_trajectory(&traj, &meta(s));
     if torques {
-        let mut id = inverse_dynamics::InverseDynamics::new(s, multibody::BallJoints::EulerChain)
+        let mut id = inverse_dynamics::InverseDynamics::new(s, astronaut::BallJoints::EulerChain)
             .expect("model");
         let h = id
             .run(

@@ -43,7 +43,7 @@ pub enum IdError {
     Motion(#[from] MotionError),
     /// The model could not be built.
     #[error("astronaut model: {0}")]
-    Model(#[from] multibody::ModelError),
+    Model(#[from] astronaut::AstronautError),
     /// The loop-closure system is singular (right-boot Jacobian rank-deficient).
     #[error(
         "t = {t} s: the right-boot Jacobian is rank-deficient, the leg loop cannot be resolved"

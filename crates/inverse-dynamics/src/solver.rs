@@ -2,10 +2,11 @@
 //! minimum stiffness-weighted resolution of the right-boot reaction (see the crate docs).
 
 use crate::{IdError, Motion};
+use astronaut::{Astronaut, BallJoints};
 use multibody::jacobian::{frame_jacobian, Jacobian};
 use multibody::kinematics::frame_placement;
 use multibody::rnea::rnea;
-use multibody::{Astronaut, BallJoints, SpatialForce, Workspace};
+use multibody::{SpatialForce, Workspace};
 use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
 
 /// What the pass solves.

@@ -50,7 +50,7 @@ fn wrench_about_origin(w: &SpatialForce, point: &Vector3<f64>) -> SpatialForce {
 #[test]
 fn static_palm_loads_give_minus_jacobian_transpose_forces() {
     let scn = scenario();
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
     let q = DVector::from_vec(scn.astronaut.initial_coordinates());
     let zero = DVector::zeros(q.len());
     let f = loads();
@@ -110,7 +110,7 @@ fn static_palm_loads_give_minus_jacobian_transpose_forces() {
 #[test]
 fn loop_resolution_balances_the_momentum_rate_in_motion() {
     let scn = scenario();
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
     let t = 0.3;
     let (q, qd, qdd) = motion_at(&scn, t);
     let f = loads();
@@ -141,8 +141,8 @@ fn loop_resolution_balances_the_momentum_rate_in_motion() {
 #[test]
 fn euler_chain_and_quaternion_models_give_the_same_torques() {
     let scn = scenario();
-    let mut e = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
-    let mut qm = InverseDynamics::new(&scn, multibody::BallJoints::Quaternion).unwrap();
+    let mut e = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
+    let mut qm = InverseDynamics::new(&scn, astronaut::BallJoints::Quaternion).unwrap();
     for (k, t) in [0.0, 0.25, 0.9].into_iter().enumerate() {
         let (q, qd, qdd) = motion_at(&scn, t);
         for mode in [Mode::Clamped, Mode::OpenTree] {
@@ -158,7 +158,7 @@ fn euler_chain_and_quaternion_models_give_the_same_torques() {
 #[test]
 fn open_tree_at_rest_needs_no_torque() {
     let scn = scenario();
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
     let q = DVector::from_vec(scn.astronaut.initial_coordinates());
     let zero = DVector::zeros(q.len());
     let s = id
@@ -240,7 +240,7 @@ fn motion_csv_in_degrees_round_trips_through_the_solver() {
     }
     let motion = parse_motion_csv(&text, &names).unwrap();
     assert!((motion.angles[0][2] - q0[2]).abs() < 1e-12);
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
     let h = id.run(&motion, Mode::OpenTree).unwrap();
     assert!(h.samples.iter().all(|s| s.tau.amax() < 1e-9));
     let peaks = peaks(&h, &StrengthLimits::paper());

@@ -31,7 +31,4 @@ pub enum ModelError {
     /// The coordinate order is not a permutation of the bodies.
     #[error("coordinate order must list every body except the world exactly once")]
     BadCoordinateOrder,
-    /// The scenario does not describe the tree the builder expects.
-    #[error("scenario astronaut: {0}")]
-    Scenario(String),
 }

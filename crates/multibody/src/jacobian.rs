@@ -2,11 +2,9 @@
 
 use crate::kinematics::forward_kinematics;
 use crate::model::Model;
+pub use crate::spatial::Jacobian;
 use crate::workspace::Workspace;
-use nalgebra::{DVector, Dyn, OMatrix, U6};
-
-/// A 6 x nv Jacobian (ang:lin rows).
-pub type Jacobian = OMatrix<f64, U6, Dyn>;
+use nalgebra::DVector;
 
 /// Jacobian of an operational frame from the placements of the last kinematics call.
 ///

@@ -2,7 +2,7 @@
 //! g(q) - sum J_iᵀ f_ext_i`.
 
 use crate::joint::JointModel;
-use crate::kinematics::{forward_kinematics, joint_motion, joint_motion_typed};
+use crate::kinematics::{forward_kinematics, joint_motion_typed};
 use crate::model::Model;
 use crate::spatial::{SpatialForce, SpatialMotion};
 use crate::workspace::Workspace;
@@ -102,72 +102,6 @@ pub fn rnea<'w>(
                 t[..3].copy_from_slice(fi.angular.as_slice());
                 t[3..].copy_from_slice(fi.linear.as_slice());
             }
-        }
-        let fp = ws.parent_from_body[i].act_force(&fi);
-        ws.force[b.parent] += fp;
-    }
-    &ws.tau
-}
-
-/// The previous implementation of [`rnea`] (joint motions as generic 6 x nv products), kept so the
-/// benchmarks time old and new in one run.
-pub fn rnea_baseline<'w>(
-    model: &Model,
-    ws: &'w mut Workspace,
-    q: &DVector<f64>,
-    v: &DVector<f64>,
-    a: &DVector<f64>,
-    f_ext: Option<&[SpatialForce]>,
-) -> &'w DVector<f64> {
-    forward_kinematics(model, ws, q);
-    assert_eq!(
-        v.len(),
-        model.nv,
-        "v has {} entries, model nv = {}",
-        v.len(),
-        model.nv
-    );
-    assert_eq!(
-        a.len(),
-        model.nv,
-        "a has {} entries, model nv = {}",
-        a.len(),
-        model.nv
-    );
-    if let Some(f) = f_ext {
-        assert_eq!(
-            f.len(),
-            model.n_bodies(),
-            "one external force per body (world included)"
-        );
-    }
-    ws.velocity[0] = SpatialMotion::zero();
-    // Gravity as a fictitious upward acceleration of the base (Featherstone sec. 5.3).
-    ws.acceleration[0] = SpatialMotion::new(nalgebra::Vector3::zeros(), -model.gravity);
-    ws.force[0] = SpatialForce::zero();
-    for i in 1..model.n_bodies() {
-        let p = model.bodies[i].parent;
-        let x = ws.parent_from_body[i];
-        let vj = joint_motion(model, ws, i, v.as_slice());
-        let aj = joint_motion(model, ws, i, a.as_slice());
-        let vi = x.inv_act_motion(&ws.velocity[p]) + vj;
-        let ai = x.inv_act_motion(&ws.acceleration[p]) + aj + vi.cross_motion(&vj);
-        let inertia = &model.bodies[i].inertia;
-        let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
-        if let Some(f) = f_ext {
-            fi -= f[i];
-        }
-        ws.velocity[i] = vi;
-        ws.acceleration[i] = ai;
-        ws.force[i] = fi;
-    }
-    for i in (1..model.n_bodies()).rev() {
-        let b = &model.bodies[i];
-        let fi = ws.force[i];
-        let s = &ws.motion_subspace[i];
-        let fv = fi.to_vector();
-        for k in 0..b.joint.nv() {
-            ws.tau[b.idx_v + k] = s.column(k).dot(&fv);
         }
         let fp = ws.parent_from_body[i].act_force(&fi);
         ws.force[b.parent] += fp;

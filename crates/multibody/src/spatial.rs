@@ -8,6 +8,9 @@
 
 use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
+/// A 6 x nv Jacobian, rows stacked angular then linear (the crate's 6-vector order).
+pub type Jacobian = nalgebra::OMatrix<f64, nalgebra::U6, nalgebra::Dyn>;
+
 /// Skew-symmetric matrix `[v]x` such that `[v]x w = v x w`.
 #[inline]
 pub fn skew(v: &Vector3<f64>) -> Matrix3<f64> {

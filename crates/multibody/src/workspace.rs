@@ -1,6 +1,7 @@
 //! Scratch memory of the algorithms ([`Workspace`]), allocated once per model: no algorithm allocates
 //! per call (Pinocchio's `Data`).
 
+use crate::composite::{JointAxes, WorldInertia};
 use crate::model::Model;
 use crate::spatial::{SpatialForce, SpatialMotion, Transform};
 use nalgebra::{DMatrix, DVector, Matrix6};
@@ -24,7 +25,7 @@ pub struct Workspace {
     pub force: Vec<SpatialForce>,
     /// Velocity-product accelerations `v x S qdot` (ABA), body frames.
     pub bias_acceleration: Vec<SpatialMotion>,
-    /// Articulated-body inertias (ABA), later composite inertias in world axes (`crba_baseline`).
+    /// Articulated-body inertias (ABA).
     pub inertia: Vec<Matrix6<f64>>,
     /// Articulated bias forces (ABA).
     pub bias_force: Vec<SpatialForce>,
@@ -40,12 +41,10 @@ pub struct Workspace {
     pub ddq: DVector<f64>,
     /// Joint-space inertia matrix (CRBA output, full symmetric).
     pub mass_matrix: DMatrix<f64>,
-    /// Motion subspace columns of every dof in world axes about the world origin (CRBA scratch).
-    pub s_world: crate::jacobian::Jacobian,
     /// Per joint, its motion subspace in world axes (CRBA).
-    pub joint_axes: Vec<crate::crba::JointAxes>,
+    pub joint_axes: Vec<JointAxes>,
     /// Composite inertias in world axes about the world origin (CRBA).
-    pub crb: Vec<crate::crba::WorldInertia>,
+    pub crb: Vec<WorldInertia>,
 }
 
 impl Workspace {
@@ -72,9 +71,8 @@ impl Workspace {
             tau: DVector::zeros(model.nv),
             ddq: DVector::zeros(model.nv),
             mass_matrix: DMatrix::zeros(model.nv, model.nv),
-            s_world: crate::jacobian::Jacobian::zeros(model.nv),
-            joint_axes: vec![crate::crba::JointAxes::default(); n],
-            crb: vec![crate::crba::WorldInertia::default(); n],
+            joint_axes: vec![JointAxes::default(); n],
+            crb: vec![WorldInertia::default(); n],
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Identities between the algorithms on random trees (Pinocchio's and MuJoCo's style of test): CRBA
-//! equals RNEA columns (and both equal their `*_baseline` versions), ABA inverts RNEA, M is symmetric positive definite, the frame Jacobian matches
+//! equals RNEA columns, ABA inverts RNEA, M is symmetric positive definite, the frame Jacobian matches
 //! finite differences of the kinematics, energy and momentum agree with M and the Jacobians.
 
 mod common;
@@ -52,20 +52,8 @@ fn crba_equals_rnea_columns() {
             let mut rng = Rng(seed ^ 1);
             let (q, _, _) = random_state(&model, &mut rng);
             let m = crba(&model, &mut ws, &q).clone();
-            let m_base = multibody::crba::crba_baseline(&model, &mut ws, &q).clone();
-            prop_assert!(
-                (&m - &m_base).norm() <= TOL_IDENTITY * (1.0 + m.norm()),
-                "baseline"
-            );
             let zero = DVector::zeros(model.nv);
             let g = rnea(&model, &mut ws, &q, &zero, &zero, None).clone();
-            let (_, v, a) = random_state(&model, &mut rng);
-            let f_ext = random_fext(model.n_bodies(), &mut rng);
-            let tau = rnea(&model, &mut ws, &q, &v, &a, Some(&f_ext)).clone();
-            let tau_base =
-                multibody::rnea::rnea_baseline(&model, &mut ws, &q, &v, &a, Some(&f_ext)).clone();
-            let err = rel_err(&tau, &tau_base);
-            prop_assert!(err < TOL_IDENTITY, "rnea baseline: rel err {err:e}");
             for k in 0..model.nv {
                 let mut e = DVector::zeros(model.nv);
                 e[k] = 1.0;
@@ -107,9 +95,6 @@ fn aba_inverts_rnea_with_external_forces() {
             let a2 = aba(&model, &mut ws, &q, &v, &tau, Some(&fext)).clone();
             let err = rel_err(&a2, &a);
             prop_assert!(err < TOL_IDENTITY, "rel err {err:e}");
-            let a3 =
-                multibody::aba::aba_baseline(&model, &mut ws, &q, &v, &tau, Some(&fext)).clone();
-            prop_assert!(rel_err(&a3, &a) < TOL_IDENTITY, "baseline");
             Ok(())
         })
         .unwrap();

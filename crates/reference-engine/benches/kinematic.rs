@@ -1,7 +1,6 @@
 //! The full 8 s STS-49 kinematic-coupling run (bar + satellite under the task laws, posture by IK at
-//! every output instant), beside two baselines measured in the same run: the same run with the
-//! original `nalgebra` KKT factorisations of the posture (`_posture_baseline`), and the run without
-//! the posture (the ODE alone).
+//! every output instant), beside the same run without the posture (the ODE alone), so the posture's
+//! share of the run is a same-run ratio.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use reference_engine::kinematic::{run, KinematicSettings};
@@ -19,19 +18,12 @@ fn bench(c: &mut Criterion) {
         posture: false,
         ..full
     };
-    let posture_baseline = KinematicSettings {
-        posture_baseline: true,
-        ..full
-    };
     let mut g = c.benchmark_group("kinematic");
     g.sample_size(20);
     g.bench_function("sts49_8s_with_posture", |b| {
         b.iter(|| run(&s, &full, &mut |_| {}).expect("run"))
     });
-    g.bench_function("sts49_8s_with_posture_baseline", |b| {
-        b.iter(|| run(&s, &posture_baseline, &mut |_| {}).expect("run"))
-    });
-    g.bench_function("sts49_8s_ode_only_baseline", |b| {
+    g.bench_function("sts49_8s_ode_only", |b| {
         b.iter(|| run(&s, &ode_only, &mut |_| {}).expect("run"))
     });
     g.finish();

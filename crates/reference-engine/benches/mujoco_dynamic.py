@@ -1,4 +1,4 @@
-"""MuJoCo baseline for the dynamic-coupling benchmark (`cargo bench -p reference-engine --bench dynamic`).
+"""MuJoCo timing of the dynamic-coupling scene, the anchor of the Rust benchmark (`cargo bench -p reference-engine --bench dynamic`).
 
 Builds the same 43-dof scene in MuJoCo: the astronaut from `sandbox export mjcf` (balls as three
 hinges, 31 dof), the capture bar and the satellite as free bodies (6 + 6 dof), the three loop closures
@@ -39,7 +39,7 @@ pb, qb = site("right_boot")
 bar = scn["bar"]
 sat = scn["satellite"]
 r_w = bar["wheel_diameter"]["value"] / 2
-# Bar frame at its CoM: wheel centre 0.81 m left (-z) and 0.31 m forward (+x) of it (MODEL.md).
+# Bar frame at its CoM: wheel centre 0.81 m left (-z) and 0.31 m forward (+x) of it (docs/model.md).
 wheel_body = np.array([bar["com_behind_front"]["value"], 0.0, -bar["com_right_of_wheel"]["value"]])
 half = bar["guide_spacing"]["value"] / 2
 guide_left = wheel_body + np.array([0, 0, -half])

@@ -1,6 +1,5 @@
 //! One full 8 s kinematic run (with the posture), for instruction-count profiling under callgrind:
-//! `valgrind --tool=callgrind target/release/examples/kinematic_once [baseline]` (`baseline`: the
-//! original `nalgebra` KKT factorisations of the posture).
+//! `valgrind --tool=callgrind target/release/examples/kinematic_once`.
 
 use reference_engine::kinematic::{run, KinematicSettings};
 
@@ -8,10 +7,7 @@ fn main() {
     let text = include_str!("../../../assets/sts49.json");
     let s = scenario::Scenario::from_json_str(text, "assets/sts49.json")
         .expect("the shipped scenario is valid");
-    let settings = KinematicSettings {
-        posture_baseline: std::env::args().nth(1).as_deref() == Some("baseline"),
-        ..KinematicSettings::from_scenario(&s)
-    };
+    let settings = KinematicSettings::from_scenario(&s);
     let out = run(&s, &settings, &mut |_| {}).expect("run");
     std::hint::black_box(out);
 }

@@ -4,7 +4,7 @@
 //! realised as joint torques `tau_H = sum over hands J_palm^T F_H` (eqs. 4-5).
 //!
 //! # Model
-//! - Tree: [`multibody::astronaut::Astronaut`] with quaternion ball joints (no singularity), plus the
+//! - Tree: [`::astronaut::Astronaut`] with quaternion ball joints (no singularity), plus the
 //!   satellite and the bar as free bodies. Coordinates in the model's order; the trajectory reports
 //!   the 31 anatomical angles (roll, yaw, pitch / hinge angle) in the scenario's order.
 //! - Welds: `right_boot` to the ground at its initial pose; `left_palm` / `right_palm` to the bar at
@@ -43,8 +43,8 @@
 mod forcing;
 mod setup;
 
+use ::astronaut::{Astronaut, AstronautError, BallJoints};
 use forcing::Sts49Forcing;
-use multibody::astronaut::{Astronaut, BallJoints};
 use multibody::constraint::{
     Baumgarte, ConstrainedSystem, ConstraintError, Projection, ProjectionStats,
 };
@@ -124,6 +124,9 @@ impl DynamicOptions {
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicError {
     /// The multibody model could not be built from the scenario.
+    #[error("building the 43-dof model: {0}")]
+    Astronaut(#[from] AstronautError),
+    /// A frame of the built model could not be found.
     #[error("building the 43-dof model: {0}")]
     Model(#[from] ModelError),
     /// The constrained system is inconsistent (bad weld, singular mass matrix, projection failure).

@@ -56,9 +56,6 @@ pub struct KinematicSettings {
     pub posture: bool,
     /// Stop after this time even if `sim.duration` is longer (s).
     pub stop_at: Option<f64>,
-    /// Solve the posture's KKT systems with the original `nalgebra` factorisations (the benchmark
-    /// baseline of the preallocated dense ones; same results to roundoff).
-    pub posture_baseline: bool,
 }
 
 impl KinematicSettings {
@@ -68,7 +65,6 @@ impl KinematicSettings {
             ik: IkSettings::default(),
             posture: true,
             stop_at: None,
-            posture_baseline: false,
         }
     }
 }
@@ -169,7 +165,6 @@ pub fn run(
 ) -> Result<KinematicRun, RunError> {
     let mut posture =
         PostureSolver::new(s, settings.ik).map_err(|e| RunError::Model(e.to_string()))?;
-    posture.baseline = settings.posture_baseline;
     let bar_mp = mass_props(s.bar.mass, s.bar.inertia);
     let sat_mp = mass_props(s.satellite.mass, s.satellite.inertia);
     let mut y = initial_state(s, posture.bar_position0);

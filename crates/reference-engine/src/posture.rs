@@ -10,13 +10,14 @@
 //!
 //! # Placement of the bar
 //! In the initial posture (Table 1 angles, leg pitch signs as the scenario gives them) the wheel centre
-//! is the palms' midpoint and the bar is parallel to the world (MODEL.md). The palm targets are the rim
+//! is the palms' midpoint and the bar is parallel to the world (`docs/model.md`). The palm targets are the rim
 //! points `wheel centre -/+ r_w` along bar z with the palm orientations of the initial posture; the first
 //! solve (t = 0) moves the posture onto them.
 
+use ::astronaut::Astronaut;
 use multibody::jacobian::{frame_jacobian, Jacobian};
 use multibody::kinematics::{forward_kinematics, frame_placement};
-use multibody::{Astronaut, Transform, Workspace};
+use multibody::{Transform, Workspace};
 use nalgebra::{DMatrix, DVector, Matrix3, UnitQuaternion, Vector3};
 use scenario::{Scenario, Side};
 
@@ -84,8 +85,6 @@ pub struct PostureSolver {
     dense: dense::DenseKkt,
     /// Scratch of [`Self::constraint_curvature`]: `(dof, z, z x (p - o))` of one frame's chain.
     chain: std::cell::RefCell<Vec<ChainDof>>,
-    /// Use the original `nalgebra` KKT factorisations instead (`Kkt`, for the benchmark baseline).
-    pub baseline: bool,
 }
 
 /// `log(R_current R_target^T)` as a rotation vector, robust near the identity: the axis from the skew
@@ -111,7 +110,10 @@ fn rotation_error(current: &Matrix3<f64>, target: &Matrix3<f64>) -> Vector3<f64>
 
 impl PostureSolver {
     /// Builds the astronaut, places the bar on the initial palms and records the targets.
-    pub fn new(scenario: &Scenario, settings: IkSettings) -> Result<Self, multibody::ModelError> {
+    pub fn new(
+        scenario: &Scenario,
+        settings: IkSettings,
+    ) -> Result<Self, ::astronaut::AstronautError> {
         let astronaut = crate::astronaut::build_astronaut(scenario)?;
         let model = &astronaut.model;
         let mut ws = Workspace::new(model);
@@ -193,7 +195,6 @@ impl PostureSolver {
             dof_ancestor,
             dense,
             chain: std::cell::RefCell::new(Vec::with_capacity(model.nv)),
-            baseline: false,
             astronaut,
         })
     }
@@ -423,7 +424,7 @@ impl PostureSolver {
         loop {
             let (c, jac, g, w) = self.linearise(&targets, &q, &lambda, false);
             residual = c.norm();
-            let (dq, lam) = if !self.baseline && self.dense.factor_symmetric(&w, &jac) {
+            let (dq, lam) = if self.dense.factor_symmetric(&w, &jac) {
                 self.dense_solve(&(-&g), &(-&c))
             } else {
                 Self::kkt(t, &w, &jac)?.solve(&(-&g), &(-&c))
@@ -463,8 +464,8 @@ impl PostureSolver {
             iterations,
             residual,
         };
-        // The dense fast path, or the baseline (also the fallback where the Schur path fails).
-        let kkt = if !self.baseline && self.dense.factor_general(&w, &jac) {
+        // The dense Schur path, or the fallback `Kkt` (which ends in a whole-matrix LU) where it fails.
+        let kkt = if self.dense.factor_general(&w, &jac) {
             None
         } else {
             Some(Kkt::new_general(t, &w, &jac)?)

@@ -30,9 +30,9 @@ pub fn run(args: ExportArgs) -> Result<()> {
     let text = match args.format {
         ExportFormat::Mjcf => {
             let a =
-                multibody::Astronaut::from_scenario(&scn, multibody::BallJoints::Quaternion, false)
+                astronaut::Astronaut::from_scenario(&scn, astronaut::BallJoints::Quaternion, false)
                     .context("building the astronaut model")?;
-            multibody::mjcf::astronaut_mjcf(&a)?
+            astronaut::astronaut_mjcf(&a)?
         }
     };
     match args.out {

@@ -48,7 +48,7 @@ pub fn run(args: InverseDynamicsArgs) -> Result<()> {
     } else {
         Mode::Clamped
     };
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain)?;
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain)?;
     let history = id.run(&motion, mode)?;
     let mut csv = Vec::new();
     history.write_csv(&mut csv)?;

@@ -23,7 +23,7 @@ pub fn inverse_dynamics_pass(
     s: &Scenario,
     traj: &Trajectory,
 ) -> Result<(String, inverse_dynamics::TorqueHistory)> {
-    let mut id = inverse_dynamics::InverseDynamics::new(s, multibody::BallJoints::EulerChain)?;
+    let mut id = inverse_dynamics::InverseDynamics::new(s, astronaut::BallJoints::EulerChain)?;
     let motion = inverse_dynamics::motion_from_trajectory(traj);
     let history = id.run(&motion, inverse_dynamics::Mode::Clamped)?;
     let mut csv = Vec::new();

@@ -187,37 +187,9 @@ pub(crate) fn gram_in_place(w: &DMatrix<f64>, s: &mut DMatrix<f64>) {
     }
 }
 
-/// Factorises the symmetric positive definite `a` (lower triangle, `n x n`) in place as `L L^T`.
-/// Returns the index of the first non-positive pivot on failure. (Dense reference for the tests of
-/// the semidefinite variant; the mass matrix uses [`TreeFactor`].)
-#[cfg(test)]
-pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>) -> Result<(), usize> {
-    let n = a.nrows();
-    let s = a.as_mut_slice();
-    for j in 0..n {
-        let mut d = s[j * n + j];
-        for k in 0..j {
-            d -= s[k * n + j] * s[k * n + j];
-        }
-        if d.is_nan() || d <= 0.0 || !d.is_finite() {
-            return Err(j);
-        }
-        let d = d.sqrt();
-        s[j * n + j] = d;
-        let inv = 1.0 / d;
-        for i in j + 1..n {
-            let mut v = s[j * n + i];
-            for k in 0..j {
-                v -= s[k * n + i] * s[k * n + j];
-            }
-            s[j * n + i] = v * inv;
-        }
-    }
-    Ok(())
-}
-
-/// Semidefinite Cholesky: as [`cholesky_in_place`], but a pivot below `rel_tol * max(diag)` marks its
-/// row as dependent (`active[j] = false`, column zeroed) instead of failing. Returns the rank.
+/// Semidefinite Cholesky `a = L L^T` in place (symmetric `a`, `n x n`): a pivot below
+/// `rel_tol * max(diag)` marks its row as dependent (`active[j] = false`, column zeroed) instead of
+/// failing. Returns the rank; with `rel_tol = 0` and an SPD `a` it is the plain Cholesky factor.
 pub(crate) fn cholesky_semidefinite_in_place(
     a: &mut DMatrix<f64>,
     rel_tol: f64,
@@ -256,7 +228,7 @@ pub(crate) fn cholesky_semidefinite_in_place(
     rank
 }
 
-/// Solves `L L^T x = b` in place (`b` becomes `x`) with the factor from [`cholesky_in_place`]; with
+/// Solves `L L^T x = b` in place (`b` becomes `x`) with the factor from [`cholesky_semidefinite_in_place`]; with
 /// `active`, inactive rows of a semidefinite factor give `x = 0`.
 pub(crate) fn cholesky_solve_in_place(l: &DMatrix<f64>, active: Option<&[bool]>, b: &mut [f64]) {
     let n = l.nrows();
@@ -317,7 +289,8 @@ mod tests {
             .unwrap()
             .solve(&nalgebra::DVector::from_vec(rhs.clone()));
         let mut l = a.clone();
-        cholesky_in_place(&mut l).unwrap();
+        let mut active = [true; 6];
+        assert_eq!(cholesky_semidefinite_in_place(&mut l, 0.0, &mut active), 6);
         let mut x = rhs;
         cholesky_solve_in_place(&l, None, &mut x);
         for i in 0..6 {
@@ -454,9 +427,14 @@ mod tests {
         cholesky_solve_in_place(&l, Some(&active), &mut x);
         let back = &s * nalgebra::DVector::from_vec(x);
         assert!((back - rhs).amax() < 1e-10);
-        // The strict variant reports the first non-positive pivot of an indefinite matrix.
+        // A negative pivot of an indefinite matrix marks its row as dependent.
         let mut bad = DMatrix::from_row_slice(3, 3, &[4.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
         bad[(1, 1)] = 0.5; // 0.5 - 2^2 / 4 < 0
-        assert_eq!(cholesky_in_place(&mut bad), Err(1));
+        let mut active = [true; 3];
+        assert_eq!(
+            cholesky_semidefinite_in_place(&mut bad, 0.0, &mut active),
+            2
+        );
+        assert_eq!(active, [true, false, true]);
     }
 }

@@ -3,7 +3,7 @@
 //! (eqs. 4-5).
 
 use super::DynamicError;
-use multibody::astronaut::{ryp_angles, ryp_rate_matrix, AnatomicalJointKind, Astronaut};
+use ::astronaut::{ryp_angles, ryp_rate_matrix, AnatomicalJointKind, Astronaut};
 use multibody::constraint::Forcing;
 use multibody::joint::{quat_from_slice, quat_to_matrix};
 use multibody::kinematics::{frame_placement, frame_velocity_world_aligned};

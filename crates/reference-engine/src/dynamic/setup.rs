@@ -2,7 +2,7 @@
 //! assembly of the Table 1 posture onto the wheel rim.
 
 use super::DynamicError;
-use multibody::astronaut::Astronaut;
+use ::astronaut::Astronaut;
 use multibody::constraint::{ConstrainedSystem, NoForcing, Weld, WeldTarget};
 use multibody::kinematics::{forward_kinematics, frame_placement};
 use multibody::{Transform, Workspace};

@@ -1,15 +1,15 @@
 //! Allocation-free dense factorisations of the posture's KKT matrix `[W J^T; J 0]` (n = 31 angles,
 //! m = 18 closure rows), through the Schur complement `S = J W^-1 J^T`, on preallocated row-major
-//! buffers. Same algebra as the `nalgebra`-based [`super::Kkt`] (kept as the baseline), in fewer
+//! buffers. Same algebra as the `nalgebra`-based [`super::Kkt`] (the fallback), in fewer
 //! operations: for symmetric `W = U^T U` (right-looking row Cholesky, contiguous row updates) the
 //! factor gives `Z = U^-T J^T` by forward substitution only and `S = Z^T Z`, and every solve is one
-//! forward and one back substitution. Results agree with the baseline to roundoff (module tests).
+//! forward and one back substitution. Results agree with a whole-matrix LU to roundoff (module tests).
 
 // Index loops read several same-length arrays at once (the usual dense linear-algebra form).
 #![allow(clippy::needless_range_loop)]
 
 /// Workspace and factors; `factor_*` return `false` when the Schur path does not apply (the caller
-/// falls back to the baseline, which tries the whole-matrix LU).
+/// falls back to [`super::Kkt`], which ends in a whole-matrix LU).
 pub(super) struct DenseKkt {
     n: usize,
     m: usize,
@@ -274,7 +274,7 @@ impl DenseKkt {
     }
 
     /// Symmetric `W`: Cholesky of `W + rho J^T J` for `rho` = 0, 10 and 1000 times the largest
-    /// diagonal entry (the baseline's sequence), then of `S`.
+    /// diagonal entry (the sequence of [`super::Kkt`]), then of `S`.
     pub(super) fn factor_symmetric(
         &mut self,
         w: &nalgebra::DMatrix<f64>,

@@ -2,10 +2,10 @@
 """Golden vectors for the multibody crate, made with Pinocchio (pip install pin, version 4.x).
 
 Builds the STS-49 astronaut independently of the Rust builder, straight from the raw asset
-`assets/sts49.json` (segment geometry of MODEL.md, Table 1 inertias, torso = head + trunk + PLSS by the
+`assets/sts49.json` (segment geometry of docs/model.md, Table 1 inertias, torso = head + trunk + PLSS by the
 parallel-axis theorem), as a Pinocchio tree rooted at the left ankle, and writes RNEA (with external
 forces), CRBA, ABA, palm placements and palm Jacobians at seeded random states to
-`crates/multibody/golden/*.json`, converted to the Rust crate's conventions:
+`crates/astronaut/golden/*.json`, converted to the Rust crate's conventions:
 
 - stacked spatial vectors angular:linear (Pinocchio uses linear:angular);
 - coordinates in the scenario's joint order (Euler balls roll, yaw, pitch; quaternions x, y, z, w);
@@ -18,7 +18,7 @@ With v_pin = T v_rust: tau_rust = T^T tau_pin, M_rust = T^T M_pin T, ddq_rust = 
 The right foot carries the Rust model's documented regularisation inertia (10 g, 1e-5 kg m^2 isotropic
 at the right ankle centre; see `default_right_foot_inertia`).
 
-Run from the repository root:  python3 crates/multibody/golden/make_golden.py
+Run from the repository root:  python3 crates/astronaut/golden/make_golden.py
 """
 import json
 import os
@@ -273,7 +273,7 @@ def run(balls, with_free, fname):
             "rnea": tau.tolist(), "crba": m.tolist(), "aba": ddq.tolist(), "frames": frames,
         })
     out = {
-        "generator": f"crates/multibody/golden/make_golden.py, Pinocchio {pin.__version__}",
+        "generator": f"crates/astronaut/golden/make_golden.py, Pinocchio {pin.__version__}",
         "balls": balls, "free_bodies": with_free, "nq": b.nq, "nv": b.nv,
         "conventions": "rust coordinates and ang:lin stacking; fext per segment in its body frame (ang:lin)",
         "states": states,

@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """MuJoCo cross-check of the exported MJCF (pip install mujoco).
 
-Loads `crates/multibody/golden/astronaut.xml` (written by `sandbox export mjcf --out ...`), and at seeded
+Loads `crates/astronaut/golden/astronaut.xml` (written by `sandbox export mjcf --out ...`), and at seeded
 random joint angles, rates and accelerations writes MuJoCo's joint-space inertia matrix (mj_fullM),
 inverse-dynamics forces (mj_inverse: no gravity, damping or armature, so this is RNEA) and the palm and
-boot site positions to `crates/multibody/golden/mujoco.json`, every dof named (`l_ankle.roll`, ...).
+boot site positions to `crates/astronaut/golden/mujoco.json`, every dof named (`l_ankle.roll`, ...).
 The Rust test compares them with the Euler-chain model, whose coordinates are the same anatomical angles.
 
-Run from the repository root:  python3 crates/multibody/golden/make_mujoco_golden.py
+Run from the repository root:  python3 crates/astronaut/golden/make_mujoco_golden.py
 """
 import json
 import os
@@ -39,7 +39,7 @@ def main():
         sites = {m.site(i).name: d.site_xpos[i].tolist() for i in range(m.nsite)}
         states.append({"q": q.tolist(), "v": v.tolist(), "a": a.tolist(),
                        "inverse": d.qfrc_inverse.tolist(), "mass_matrix": full.tolist(), "sites": sites})
-    out = {"generator": f"crates/multibody/golden/make_mujoco_golden.py, MuJoCo {mujoco.__version__}",
+    out = {"generator": f"crates/astronaut/golden/make_mujoco_golden.py, MuJoCo {mujoco.__version__}",
            "dof_names": names, "states": states}
     with open(os.path.join(HERE, "mujoco.json"), "w") as fh:
         json.dump(out, fh)

@@ -1,10 +1,11 @@
 //! Cross-check of the exported MJCF against our Euler-chain model: MuJoCo's mass matrix, inverse dynamics
-//! and site positions (made by `crates/multibody/golden/make_mujoco_golden.py` from the committed
+//! and site positions (made by `crates/astronaut/golden/make_mujoco_golden.py` from the committed
 //! `golden/astronaut.xml`) agree with CRBA, RNEA and frame placements; and the export reproduces that
 //! committed file byte for byte, so the cross-check covers what `sandbox export mjcf` writes today.
 
+use astronaut::{Astronaut, BallJoints};
 use multibody::kinematics::{forward_kinematics, frame_placement};
-use multibody::{crba::crba, rnea::rnea, Astronaut, BallJoints, Workspace};
+use multibody::{crba::crba, rnea::rnea, Workspace};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
 
@@ -30,7 +31,7 @@ fn nums(v: &Value) -> Vec<f64> {
 #[test]
 fn export_matches_the_committed_mjcf() {
     let a = Astronaut::from_scenario(&scenario(), BallJoints::Quaternion, false).unwrap();
-    let xml = multibody::mjcf::astronaut_mjcf(&a).unwrap();
+    let xml = astronaut::astronaut_mjcf(&a).unwrap();
     assert_eq!(
         xml,
         include_str!("../golden/astronaut.xml"),

@@ -1,11 +1,12 @@
 //! Agreement with Pinocchio 4 on the STS-49 astronaut: RNEA with external forces, CRBA, ABA, palm and
 //! boot placements and Jacobians at seeded random states. The vectors were made by
-//! `crates/multibody/golden/make_golden.py`, which builds the model independently from the raw asset.
+//! `crates/astronaut/golden/make_golden.py`, which builds the model independently from the raw asset.
 
+use astronaut::{Astronaut, BallJoints};
 use multibody::jacobian::{frame_jacobian, Jacobian};
 use multibody::kinematics::{forward_kinematics, frame_placement};
 use multibody::{aba::aba, crba::crba, rnea::rnea};
-use multibody::{Astronaut, BallJoints, SpatialForce, Workspace};
+use multibody::{SpatialForce, Workspace};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
 

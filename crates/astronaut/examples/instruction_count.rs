@@ -1,11 +1,12 @@
 //! Runs one algorithm N times on one model, for load-independent instruction counts under valgrind
 //! (this shared machine's timings vary by +-50%):
 //! `valgrind --tool=callgrind target/release/examples/instruction_count q31 crba 1000`
-//! (models `q31`, `e31`, `q43`; algorithms `rnea`, `crba`, `aba`, `rnea_baseline`, `crba_baseline`, `aba_baseline`,
-//! `fk`, `none`); subtract the `none` run and divide by N.
+//! (models `q31`, `e31`, `q43`; algorithms `rnea`, `crba`, `aba`, `fk`,
+//! `none`); subtract the `none` run and divide by N.
 
+use astronaut::{Astronaut, BallJoints};
 use multibody::configuration::random_configuration;
-use multibody::{aba::aba, crba::crba, rnea::rnea, Astronaut, BallJoints, Workspace};
+use multibody::{aba::aba, crba::crba, rnea::rnea, Workspace};
 use nalgebra::DVector;
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -46,17 +47,6 @@ fn main() {
             }
             "aba" => {
                 std::hint::black_box(aba(m, &mut ws, &q, &v, &v, None)[0]);
-            }
-            "rnea_baseline" => {
-                std::hint::black_box(
-                    multibody::rnea::rnea_baseline(m, &mut ws, &q, &v, &v, None)[0],
-                );
-            }
-            "crba_baseline" => {
-                std::hint::black_box(multibody::crba::crba_baseline(m, &mut ws, &q)[(0, 0)]);
-            }
-            "aba_baseline" => {
-                std::hint::black_box(multibody::aba::aba_baseline(m, &mut ws, &q, &v, &v, None)[0]);
             }
             "fk" => {
                 multibody::kinematics::forward_kinematics(m, &mut ws, &q);

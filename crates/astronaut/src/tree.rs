@@ -3,13 +3,13 @@
 //!
 //! # Tree
 //! The left boot is the ground: the world frame is the left foot's segment frame (origin at the left
-//! ankle centre, axes of MODEL.md). The tree grows left lower leg -> left upper leg -> pelvis ->
+//! ankle centre, axes of `docs/model.md`). The tree grows left lower leg -> left upper leg -> pelvis ->
 //! (right upper leg -> right lower leg -> right foot), (torso -> upper arms -> forearms -> hands). The
 //! right foot is a massless body behind the right ankle joint; its frame `right_boot` is what the
 //! loop-closure weld clamps. The palm frames `left_palm` / `right_palm` sit at the mid-palm.
 //!
 //! # Angles
-//! Joint coordinates are anatomical (distal relative to proximal, MODEL.md `R_distal_in_proximal =
+//! Joint coordinates are anatomical (distal relative to proximal, `docs/model.md`: `R_distal_in_proximal =
 //! Rx(roll) Ry(yaw) Rz(pitch)`, hinge `Rz(angle)`) whatever the direction the tree grows. On the left
 //! leg the tree goes distal to proximal, so those joints are inverted: the quaternion ball uses
 //! [`JointModel::Spherical`] with `inverted = true`, the Euler chain reverses the axis order and negates
@@ -24,11 +24,11 @@
 //! world_from_body), `v` = `name.wx, wy, wz, vx, vy, vz` (body twist in body axes).
 //! [`Astronaut::angle_names`] lists the 31 anatomical angles in the same joint order.
 
-use crate::error::ModelError;
-use crate::joint::{quat_to_matrix, JointModel};
-use crate::model::{Model, ModelBuilder};
-use crate::spatial::{SpatialInertia, Transform};
-use crate::workspace::Workspace;
+use crate::angles::{ryp_angles, ryp_matrix, ryp_rate_matrix, ryp_rate_matrix_dot};
+use crate::error::AstronautError;
+use multibody::joint::{quat_to_matrix, quat_to_slice, JointModel};
+use multibody::kinematics::frame_placement;
+use multibody::{Model, ModelBuilder, ModelError, SpatialInertia, Transform, Workspace};
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 /// How to model the ball joints.
@@ -90,7 +90,7 @@ pub struct FreeBodySpec {
     pub inertia: SpatialInertia,
 }
 
-/// Everything the builder needs, in SI units and MODEL.md frames.
+/// Everything the builder needs, in SI units and the frames of `docs/model.md`.
 #[derive(Clone, Debug)]
 pub struct AstronautSpec {
     /// The 12 segments.
@@ -171,40 +171,6 @@ pub struct Astronaut {
     pub body_from_segment: Vec<(String, Transform)>,
 }
 
-/// `Rx(roll) Ry(yaw) Rz(pitch)` (MODEL.md).
-pub fn ryp_matrix(roll: f64, yaw: f64, pitch: f64) -> Matrix3<f64> {
-    let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
-    let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), yaw);
-    let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), pitch);
-    (rx * ry * rz).into_inner()
-}
-
-/// Inverse of [`ryp_matrix`]: `(roll, yaw, pitch)` with yaw in `[-pi/2, pi/2]`.
-pub fn ryp_angles(r: &Matrix3<f64>) -> (f64, f64, f64) {
-    let yaw = r[(0, 2)].clamp(-1.0, 1.0).asin();
-    let roll = (-r[(1, 2)]).atan2(r[(2, 2)]);
-    let pitch = (-r[(0, 1)]).atan2(r[(0, 0)]);
-    (roll, yaw, pitch)
-}
-
-/// `E` with `omega_distal = E (roll', yaw', pitch')` for `R = Rx Ry Rz` (angular velocity of distal
-/// relative to proximal in distal axes).
-pub fn ryp_rate_matrix(_roll: f64, yaw: f64, pitch: f64) -> Matrix3<f64> {
-    let (sy, cy) = yaw.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    // Columns: Rz(p)ᵀ Ry(y)ᵀ x, Rz(p)ᵀ y, z.
-    Matrix3::new(cy * cp, sp, 0.0, -cy * sp, cp, 0.0, sy, 0.0, 1.0)
-}
-
-/// Time derivative of [`ryp_rate_matrix`] at angle rates `(_, yaw', pitch')`.
-pub fn ryp_rate_matrix_dot(yaw: f64, pitch: f64, yaw_rate: f64, pitch_rate: f64) -> Matrix3<f64> {
-    let (sy, cy) = yaw.sin_cos();
-    let (sp, cp) = pitch.sin_cos();
-    let d_yaw = Matrix3::new(-sy * cp, 0.0, 0.0, sy * sp, 0.0, 0.0, cy, 0.0, 0.0);
-    let d_pitch = Matrix3::new(-cy * sp, cp, 0.0, -cy * cp, -sp, 0.0, 0.0, 0.0, 0.0);
-    d_yaw * yaw_rate + d_pitch * pitch_rate
-}
-
 enum Node {
     Boot(usize),
     Segment(usize),
@@ -212,20 +178,23 @@ enum Node {
 
 impl Astronaut {
     /// Build the tree from an anatomical description.
-    pub fn build(spec: &AstronautSpec, ball_joints: BallJoints) -> Result<Astronaut, ModelError> {
-        let seg_index = |name: &str| -> Result<usize, ModelError> {
+    pub fn build(
+        spec: &AstronautSpec,
+        ball_joints: BallJoints,
+    ) -> Result<Astronaut, AstronautError> {
+        let seg_index = |name: &str| -> Result<usize, AstronautError> {
             spec.segments
                 .iter()
                 .position(|s| s.name == name)
-                .ok_or_else(|| ModelError::Scenario(format!("unknown segment `{name}`")))
+                .ok_or_else(|| AstronautError::Spec(format!("unknown segment `{name}`")))
         };
         // Boots are the `None` ends of the two ankle joints; the left one (name starting "l_") is the
         // ground.
-        let ankle_of = |side: &str| -> Result<usize, ModelError> {
+        let ankle_of = |side: &str| -> Result<usize, AstronautError> {
             spec.joints
                 .iter()
                 .position(|j| j.distal.is_none() && j.name.starts_with(side))
-                .ok_or_else(|| ModelError::Scenario(format!("no {side}ankle joint to a boot")))
+                .ok_or_else(|| AstronautError::Spec(format!("no {side}ankle joint to a boot")))
         };
         let l_ankle = ankle_of("l_")?;
         let r_ankle = ankle_of("r_")?;
@@ -274,7 +243,7 @@ impl Astronaut {
                 // The segment (or right boot) on the far side.
                 let (child_name, child_inertia, child_seg) = if inverted {
                     let s = prox.ok_or_else(|| {
-                        ModelError::Scenario(format!("joint `{}` has no proximal segment", j.name))
+                        AstronautError::Spec(format!("joint `{}` has no proximal segment", j.name))
                     })?;
                     // Reached through its distal joint: tree origin at that joint.
                     tree_origin[s] = Some(j.origin_in_proximal);
@@ -313,13 +282,13 @@ impl Astronaut {
             }
         }
         if let Some(ji) = joint_used.iter().position(|u| !u) {
-            return Err(ModelError::Scenario(format!(
+            return Err(AstronautError::Spec(format!(
                 "joint `{}` is not reachable from the left boot",
                 spec.joints[ji].name
             )));
         }
         let right_foot_body =
-            right_foot_body.ok_or_else(|| ModelError::Scenario("right boot not reached".into()))?;
+            right_foot_body.ok_or_else(|| AstronautError::Spec("right boot not reached".into()))?;
         let _ = r_ankle;
         // Operational frames.
         let right_boot = b.add_frame("right_boot", right_foot_body, Transform::identity())?;
@@ -346,15 +315,15 @@ impl Astronaut {
                 .iter()
                 .find(|(s, _)| *s == side)
                 .map(|(_, f)| *f)
-                .ok_or_else(|| ModelError::Scenario(format!("no {side} palm")))
+                .ok_or_else(|| AstronautError::Spec(format!("no {side} palm")))
         };
         let (left_palm, right_palm) = (palm("left")?, palm("right")?);
-        let shoulder = |side: &str| -> Result<(usize, Vector3<f64>), ModelError> {
+        let shoulder = |side: &str| -> Result<(usize, Vector3<f64>), AstronautError> {
             let j = spec
                 .joints
                 .iter()
                 .find(|j| j.name == format!("{side}shoulder"))
-                .ok_or_else(|| ModelError::Scenario(format!("no joint `{side}shoulder`")))?;
+                .ok_or_else(|| AstronautError::Spec(format!("no joint `{side}shoulder`")))?;
             let s = seg_index(j.proximal.as_deref().unwrap_or(""))?;
             Ok((
                 seg_body[s],
@@ -405,7 +374,7 @@ impl Astronaut {
                 AnatomicalJointKind::Hinge => &["pitch"],
             };
             if j.initial.len() != names.len() {
-                return Err(ModelError::Scenario(format!(
+                return Err(AstronautError::Spec(format!(
                     "joint `{}`: {} initial angles, expected {}",
                     j.name,
                     j.initial.len(),
@@ -523,7 +492,7 @@ impl Astronaut {
                     let r = ryp_matrix(a[0], a[1], a[2]);
                     let u =
                         UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(r));
-                    crate::joint::quat_to_slice(&u, &mut q.as_mut_slice()[j.idx_q..j.idx_q + 4]);
+                    quat_to_slice(&u, &mut q.as_mut_slice()[j.idx_q..j.idx_q + 4]);
                 }
             }
         }
@@ -635,8 +604,8 @@ impl Astronaut {
 
     /// Shoulder midpoint in world coordinates (m), from the placements of the last kinematics call.
     pub fn shoulder_midpoint(&self, ws: &Workspace) -> Vector3<f64> {
-        let l = crate::kinematics::frame_placement(&self.model, ws, self.frames.left_shoulder);
-        let r = crate::kinematics::frame_placement(&self.model, ws, self.frames.right_shoulder);
+        let l = frame_placement(&self.model, ws, self.frames.left_shoulder);
+        let r = frame_placement(&self.model, ws, self.frames.right_shoulder);
         (l.translation + r.translation) * 0.5
     }
 }
@@ -734,79 +703,6 @@ fn add_joint(
             bodies.extend_from_slice(&ids);
             Ok(p)
         }
-    }
-}
-
-/// The anatomical description of the scenario's astronaut; with `free_bodies`, also the satellite and the
-/// capture bar (each with its body frame at its centre of mass: satellite principal axes, bar frame of
-/// MODEL.md).
-pub fn spec_from_scenario(scn: &scenario::Scenario, free_bodies: bool) -> AstronautSpec {
-    let a = &scn.astronaut;
-    let segments = a
-        .segments
-        .iter()
-        .map(|s| SegmentSpec {
-            name: s.name.clone(),
-            mass: s.mass,
-            com: s.com,
-            inertia: s.inertia,
-        })
-        .collect();
-    let joints = a
-        .joints
-        .iter()
-        .map(|j| JointSpec {
-            name: j.name.clone(),
-            kind: match j.kind {
-                scenario::JointKind::Ball => AnatomicalJointKind::Ball,
-                scenario::JointKind::Hinge => AnatomicalJointKind::Hinge,
-            },
-            proximal: Some(j.parent.clone()),
-            distal: (j.child != scenario::GROUND).then(|| j.child.clone()),
-            origin_in_proximal: j.origin_in_parent,
-            initial: j.initial.clone(),
-        })
-        .collect();
-    let palms = vec![
-        ("l_hand".to_string(), a.palm_in_hand),
-        ("r_hand".to_string(), a.palm_in_hand),
-    ];
-    let free_bodies = if free_bodies {
-        vec![
-            FreeBodySpec {
-                name: "satellite".into(),
-                inertia: SpatialInertia::new(
-                    scn.satellite.mass,
-                    Vector3::zeros(),
-                    scn.satellite.inertia,
-                ),
-            },
-            FreeBodySpec {
-                name: "bar".into(),
-                inertia: SpatialInertia::new(scn.bar.mass, Vector3::zeros(), scn.bar.inertia),
-            },
-        ]
-    } else {
-        Vec::new()
-    };
-    AstronautSpec {
-        segments,
-        joints,
-        palms,
-        free_bodies,
-        right_foot_inertia: default_right_foot_inertia(),
-    }
-}
-
-impl Astronaut {
-    /// The scenario's astronaut (31 dof), plus the satellite and bar as free bodies when `free_bodies`
-    /// (43 dof).
-    pub fn from_scenario(
-        scn: &scenario::Scenario,
-        ball_joints: BallJoints,
-        free_bodies: bool,
-    ) -> Result<Astronaut, ModelError> {
-        Astronaut::build(&spec_from_scenario(scn, free_bodies), ball_joints)
     }
 }
 

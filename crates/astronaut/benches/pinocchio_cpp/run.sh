@@ -1,7 +1,7 @@
 #!/bin/sh
 # Build and run the Pinocchio C++ benchmark against the pip-installed Pinocchio (pip install pin
 # cmeel-eigen) with the compile definitions its CMake targets export, plain -O3 (no -march=native: the Rust side is built without target-cpu=native either).
-# Run from the repository root: sh crates/multibody/benches/pinocchio_cpp/run.sh
+# Run from the repository root: sh crates/astronaut/benches/pinocchio_cpp/run.sh
 set -e
 HERE=$(dirname "$0")
 P=$(python3 -c "import cmeel, os; print(os.path.join(os.path.dirname(os.path.dirname(cmeel.__file__)), 'cmeel.prefix'))")

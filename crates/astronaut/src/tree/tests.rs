@@ -2,8 +2,10 @@
 //! the tree direction, zero-posture geometry, and agreement of the Euler-chain and quaternion models.
 
 use super::*;
-use crate::crba::crba;
-use crate::kinematics::{forward_kinematics, frame_placement};
+use crate::angles::ryp_matrix;
+use crate::from_scenario::spec_from_scenario;
+use multibody::crba::crba;
+use multibody::kinematics::{forward_kinematics, frame_placement};
 use nalgebra::{DMatrix, DVector};
 
 /// Pure round-off of a dozen composed rotations.

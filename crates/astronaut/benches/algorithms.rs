@@ -1,10 +1,11 @@
 //! Criterion benchmarks of RNEA, CRBA and ABA on the STS-49 astronaut (31 dof, quaternion balls and Euler
 //! chains) and on the 43-dof system (astronaut + satellite + bar), at seeded random states.
 
+use astronaut::{Astronaut, BallJoints};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use multibody::configuration::random_configuration;
+use multibody::Workspace;
 use multibody::{aba::aba, crba::crba, rnea::rnea};
-use multibody::{Astronaut, BallJoints, Workspace};
 use nalgebra::DVector;
 
 struct Lcg(u64);
@@ -62,48 +63,15 @@ fn bench(c: &mut Criterion) {
                 );
             })
         });
-        g.bench_function("rnea_baseline", |b| {
-            b.iter(|| {
-                black_box(
-                    multibody::rnea::rnea_baseline(
-                        m,
-                        &mut ws,
-                        black_box(&q),
-                        black_box(&v),
-                        black_box(&acc),
-                        None,
-                    )[0],
-                );
-            })
-        });
         g.bench_function("crba", |b| {
             b.iter(|| {
                 black_box(crba(m, &mut ws, black_box(&q))[(0, 0)]);
-            })
-        });
-        g.bench_function("crba_baseline", |b| {
-            b.iter(|| {
-                black_box(multibody::crba::crba_baseline(m, &mut ws, black_box(&q))[(0, 0)]);
             })
         });
         g.bench_function("aba", |b| {
             b.iter(|| {
                 black_box(
                     aba(
-                        m,
-                        &mut ws,
-                        black_box(&q),
-                        black_box(&v),
-                        black_box(&tau),
-                        None,
-                    )[0],
-                );
-            })
-        });
-        g.bench_function("aba_baseline", |b| {
-            b.iter(|| {
-                black_box(
-                    multibody::aba::aba_baseline(
                         m,
                         &mut ws,
                         black_box(&q),

@@ -1,9 +1,9 @@
 //! Benchmarks of the constrained forward dynamics on the 43-dof STS-49 system (astronaut, bar,
 //! satellite) closed by three welds (right boot to the ground, palms to the bar): one KKT evaluation,
-//! one projection, and its parts (CRBA, RNEA) timed in the same run as the baseline.
+//! one projection, and its parts (CRBA, RNEA) timed in the same run.
 
+use astronaut::{Astronaut, BallJoints};
 use criterion::{criterion_group, criterion_main, Criterion};
-use multibody::astronaut::{Astronaut, BallJoints};
 use multibody::constraint::{ConstrainedSystem, NoForcing, Weld};
 use multibody::crba::crba;
 use multibody::kinematics::{forward_kinematics, frame_placement};

@@ -2,20 +2,20 @@
 //! three hinges in roll-yaw-pitch order, so MuJoCo users can load it and check our dynamics.
 //!
 //! MuJoCo applies the joints of one body in the order they are listed, each about its axis in the
-//! body's local frame, so hinges `x, y, z` give `Rx(roll) Ry(yaw) Rz(pitch)`, MODEL.md's convention. On
+//! body's local frame, so hinges `x, y, z` give `Rx(roll) Ry(yaw) Rz(pitch)`, the convention of `docs/model.md`. On
 //! the left leg the tree runs distal to proximal: the hinges are listed pitch, yaw, roll about `-z, -y,
 //! -x`, so each MuJoCo joint angle is still the anatomical angle. Units: m, kg, rad. Gravity is zero
 //! (orbit). Geoms are visual capsules only (no contacts, no mass: `inertiafromgeom="false"`).
 
-use crate::astronaut::{AnatomicalJointKind, Astronaut, BallJoints};
-use crate::error::ModelError;
+use crate::error::AstronautError;
+use crate::tree::{AnatomicalJointKind, Astronaut, BallJoints};
 use std::fmt::Write;
 
 /// Write the astronaut's MJCF. `astronaut` must be built with quaternion balls and without free bodies
 /// (one model body per segment); the keyframe `initial` holds the initial posture.
-pub fn astronaut_mjcf(astronaut: &Astronaut) -> Result<String, ModelError> {
+pub fn astronaut_mjcf(astronaut: &Astronaut) -> Result<String, AstronautError> {
     if astronaut.ball_joints != BallJoints::Quaternion || !astronaut.free_bodies.is_empty() {
-        return Err(ModelError::Scenario(
+        return Err(AstronautError::Spec(
             "MJCF export needs the quaternion astronaut without free bodies".into(),
         ));
     }
@@ -85,7 +85,7 @@ fn write_body(
     w: &mut String,
     joint_order: &mut Vec<String>,
     qpos0: &mut Vec<f64>,
-) -> Result<(), ModelError> {
+) -> Result<(), AstronautError> {
     let m = &a.model;
     let b = &m.bodies[i];
     let pad = "  ".repeat(depth);
@@ -96,7 +96,7 @@ fn write_body(
         v3(&b.parent_from_joint.translation)
     );
     let j = a.joints.iter().find(|j| j.bodies[0] == i).ok_or_else(|| {
-        ModelError::Scenario(format!("body `{}` has no anatomical joint", b.name))
+        AstronautError::Spec(format!("body `{}` has no anatomical joint", b.name))
     })?;
     let sign = if j.inverted { -1.0 } else { 1.0 };
     let dofs: Vec<(&str, [f64; 3], usize)> = match j.kind {

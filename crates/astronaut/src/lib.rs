@@ -1,0 +1,16 @@
+#![doc = include_str!("../README.md")]
+
+pub mod angles;
+pub mod error;
+pub mod from_scenario;
+pub mod mjcf;
+pub mod tree;
+
+pub use angles::{ryp_angles, ryp_matrix, ryp_rate_matrix, ryp_rate_matrix_dot};
+pub use error::AstronautError;
+pub use from_scenario::spec_from_scenario;
+pub use mjcf::astronaut_mjcf;
+pub use tree::{
+    default_right_foot_inertia, AnatomicalJointKind, Astronaut, AstronautFrames, AstronautJoint,
+    AstronautSpec, BallJoints, FreeBodySpec, JointSpec, SegmentSpec,
+};
