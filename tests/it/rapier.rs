@@ -1,5 +1,5 @@
 //! rapier against the reference engine on STS-49: agreement thresholds a broken engine would fail,
-//! stated from the convergence study (crates/rapier-engine/README.md). (That the rapier crate
+//! stated from the convergence study (docs/validation.md, "rapier convergence"). (That the rapier crate
 //! shares no code with the referee is checked in `architecture`.)
 
 use rapier_engine::compare::{compare, Comparison};
@@ -14,7 +14,7 @@ fn scenario() -> Scenario {
 
 /// Thresholds on one comparison.
 struct Thresholds {
-    /// Contact start and end per side, s (the 0.02 s).
+    /// Contact start and end per side, s (0.02 s: two output steps).
     contact_time: f64,
     /// Satellite final velocity, relative.
     velocity_rel: f64,

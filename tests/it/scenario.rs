@@ -43,7 +43,8 @@ fn sts49_numbers_arrive_in_si() {
         s.satellite.ring.normal_body.into_inner(),
         Vector3::new(-1.0, 0.0, 0.0)
     );
-    // MODEL.md "Geometry": apexes (0.31, 0, -1.985) and (0.31, 0, 0.365), wheel (0.31, 0, -0.81).
+    // docs/model.md, "Geometry": apexes (0.31, 0, -1.985) and (0.31, 0, 0.365), wheel (0.31, 0,
+    // -0.81).
     let b = &s.bar;
     for (got, want) in [
         (b.guide_left_body, Vector3::new(0.31, 0.0, -1.985)),
@@ -66,7 +67,7 @@ fn sts49_numbers_arrive_in_si() {
         PI / 2.0,
         TOL_SI,
     );
-    // MODEL.md: the leg pitch signs are flipped so the legs crouch.
+    // docs/model.md ("The astronaut"): the leg pitch signs are flipped so the legs crouch.
     close(
         s.astronaut.joint("l_hip").unwrap().initial[2],
         PI / 4.0,
@@ -455,7 +456,7 @@ fn loading_is_deterministic() {
     assert_eq!(a, b);
 }
 
-/// `R = Rx(roll) Ry(yaw) Rz(pitch)` (ball) or `Rz(pitch)` (hinge), MODEL.md "Frames".
+/// `R = Rx(roll) Ry(yaw) Rz(pitch)` (ball) or `Rz(pitch)` (hinge), docs/model.md, "Frames".
 fn joint_rotation(angles: &[f64]) -> nalgebra::Rotation3<f64> {
     use nalgebra::Rotation3;
     match angles {
@@ -485,7 +486,8 @@ fn palm_in_torso(a: &scenario::Astronaut, side: &str) -> Vector3<f64> {
 #[test]
 fn initial_arm_extension_is_near_the_papers_0_51_m() {
     // Paper, Results: "The initial configuration of the astronaut's arms was 0.51 m of
-    // extension". Our anthropometry is MODEL.md's, not the paper's (unknown), and 0.51 is printed
+    // extension". Our anthropometry is docs/model.md's ("The astronaut"), not the paper's
+    // (unknown), and 0.51 is printed
     // to two decimals: agreement within 1 cm is what the choice can promise.
     const TOL_PAPER_EXTENSION: f64 = 0.01;
     let a = sts49().astronaut;
@@ -566,7 +568,7 @@ fn every_number_has_a_unit_and_a_source() {
             "Table 1",
             "eq. ",
             "paper",
-            "MODEL.md",
+            "docs/model.md",
             "NASA-STD-3000",
             "AAOS",
             "mirror",

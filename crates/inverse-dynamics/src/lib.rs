@@ -1,30 +1,4 @@
-//! `inverse-dynamics`: joint torques of the STS-49 astronaut along a recorded motion (the paper's
-//! inverse-dynamics phase), from RNEA on the reference solver's tree rooted at the left ankle.
-//!
-//! # Conventions
-//! - Torques are anatomical generalised forces, one per joint angle (`l_ankle.roll` ... `r_wrist.pitch`,
-//!   the scenario's coordinate order), in N m: the torque the joint (muscles plus passive tissue) must
-//!   exert on the distal segment about the angle's axis, positive in the angle's positive sense. They are
-//!   computed on the Euler-chain model (coordinates = the paper's angles); the quaternion model gives
-//!   the same numbers through `tau_angles = Eᵀ tau_quaternion` (tested).
-//! - Palm loads are the forces the bar exerts on the astronaut's palms (world axes, N): minus the hand
-//!   forces of eqs. 4-5 (the push `-F_Hn n` shared equally by the two palms, which reproduces its
-//!   resultant and its zero moment about the wheel centre, plus each hand's tangential force).
-//! - Both boots are clamped. The left boot is the root of the tree; its reaction is what RNEA leaves at
-//!   the world. The right boot closes a loop, which makes the structure statically indeterminate (6
-//!   redundant unknowns: the right-boot reaction wrench `W`). We choose `W` minimising the
-//!   stiffness-weighted torque norm `sum_j tau_j^2 / k_j` (k_j: Table 1 joint stiffness of that dof).
-//!   This is the complementary strain energy of the joint springs, so by Menabrea's theorem it is the
-//!   load sharing a linearly elastic body with exactly those joint stiffnesses would settle into; it is
-//!   a modelling choice, not a measurement of how the astronaut shares the load.
-//! - `open tree` mode: plain RNEA of the tree rooted at the left ankle, no loop closure, no loads.
-//! - SI in the library; degrees only in the CSV motion format read by [`motion::parse_motion_csv`].
-//!
-//! # What this crate does not do
-//! - No inverse kinematics (the motion comes in), no forward dynamics, no file I/O (callers pass text
-//!   and `impl Write`).
-//! - No muscle model: torques are net joint torques; the 100-200 N m strength limits of the paper are a
-//!   flat band per dof ([`StrengthLimits`]).
+#![doc = include_str!("../README.md")]
 
 pub mod motion;
 pub mod solver;

@@ -1,5 +1,5 @@
 //! The full 8 s STS-49 run on rapier, per coupling and ball-joint variant, at the step and
-//! iteration counts chosen from the convergence study (README). The baseline is the bar and
+//! iteration counts chosen from the convergence study (docs/validation.md). The baseline is the bar and
 //! satellite alone (analytic contact, no posture), timed in the same run.
 use criterion::{criterion_group, criterion_main, Criterion};
 use rapier_engine::{run, BallJointModel, ContactGeometry, RapierOptions};

@@ -17,7 +17,8 @@
 //!   angles are recovered from the joint rotation by an `x-y-z` Euler decomposition.
 //!
 //! # Conventions
-//! Segment frames as in MODEL.md: origin at the proximal joint centre, parallel to the world in the
+//! Segment frames as in docs/model.md ("Frames"): origin at the proximal joint centre, parallel to
+//! the world in the
 //! zero posture. Tree coordinates are rapier's generalised coordinates (`Multibody` dof order).
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};

@@ -4,7 +4,7 @@
 //! three closure frames (right boot, two palms) and 13 redundant dof, so this crate solves the
 //! posture itself, with rapier's forward kinematics and body Jacobians.
 //!
-//! # Problem (MODEL.md, "kinematic coupling")
+//! # Problem (docs/model.md, "Two couplings")
 //! Find the 31 anatomical angles `q` with the closure residual `c(q) = 0` (18 rows: right boot,
 //! left palm, right palm; each `[rotation (3); position (3)]` in world axes, the rotation error
 //! being `log(R R_target^T)`), minimising the joint-spring energy

@@ -1,11 +1,4 @@
-//! rapier-engine: the STS-49 capture on rapier3d-f64 0.36.
-//!
-//! # Conventions
-//! Frames, units and signs are those of MODEL.md (world X toward the satellite, Y up, Z right).
-//! rapier's glam types never leave this crate: [`convert`] turns them into nalgebra.
-//!
-//! # What this crate does not do
-//! It does not depend on the reference solver (`multibody`, `reference-engine`).
+#![doc = include_str!("../README.md")]
 pub mod astronaut;
 pub mod compare;
 pub mod convert;

@@ -1,4 +1,5 @@
-//! Initial placement of the astronaut, bar and satellite (MODEL.md "Initial state", "The astronaut").
+//! Initial placement of the astronaut, bar and satellite (docs/model.md, "Initial state", "The
+//! astronaut").
 //!
 //! 1. The posture is Table 1's initial angles (the scenario's `initial`), left ankle at the origin.
 //! 2. The bar is parallel to the world, its wheel centre at the palms' midpoint.

@@ -44,7 +44,8 @@ const SHAPE_RADIUS: f64 = 0.005;
 /// Length of the v-guide stem behind the apex, m: the deepest penetration the gate covers.
 const GUIDE_STEM: f64 = 1.0;
 /// Radius of the stem, m: the largest radial offset |d_r| at which the gate still reports a
-/// penetrating apex. The law (MODEL.md) keeps its normal force while the apex is past the ring
+/// penetrating apex. The law (docs/model.md, "Contact law") keeps its normal force while the apex
+/// is past the ring
 /// plane whatever d_r; STS-49 reaches |d_r| = 0.35 m on the right side in its last 0.1 s, long
 /// after the lip has left the guide, so the gate is made wide enough (0.5 m) to stay a superset of
 /// the law's contact set there (a 0.25 m stem drops that contact: 8.7 % on the final velocity).

@@ -1,7 +1,8 @@
 //! Criterion benchmark of the dynamic coupling: the full 8 s STS-49 run on the 43-dof system with
 //! three welds, with the scenario's DOPRI5 settings, with RK4 at 2.5 ms (the largest step the
-//! damped joints allow an explicit method) and with ROS2 at 10 ms (joint damping implicit). The MuJoCo baseline of the same scene is measured by
-//! `benches/mujoco_dynamic.py` in the same session (see crates/multibody/README-constraints.md).
+//! damped joints allow an explicit method) and with ROS2 at 10 ms (joint damping implicit). The same scene in MuJoCo is
+//! timed by `benches/mujoco_dynamic.py`, run just before and after this bench (figures in
+//! docs/benchmarks.md, "The dynamic coupling against MuJoCo").
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use reference_engine::dynamic::{simulate, DynamicIntegrator, DynamicOptions};

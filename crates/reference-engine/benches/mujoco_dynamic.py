@@ -39,7 +39,7 @@ pb, qb = site("right_boot")
 bar = scn["bar"]
 sat = scn["satellite"]
 r_w = bar["wheel_diameter"]["value"] / 2
-# Bar frame at its CoM: wheel centre 0.81 m left (-z) and 0.31 m forward (+x) of it (MODEL.md).
+# Bar frame at its CoM: wheel centre 0.81 m left (-z) and 0.31 m forward (+x) of it (docs/model.md, "Geometry").
 wheel_body = np.array([bar["com_behind_front"]["value"], 0.0, -bar["com_right_of_wheel"]["value"]])
 half = bar["guide_spacing"]["value"] / 2
 guide_left = wheel_body + np.array([0, 0, -half])

@@ -1,4 +1,5 @@
-//! The dynamic (two-way) coupling of STS-49 (MODEL.md "Two couplings", item 2): the full 43-dof
+//! The dynamic (two-way) coupling of STS-49 (docs/model.md, "Two couplings", item 2): the full
+//! 43-dof
 //! system (31-dof astronaut rooted at the left ankle, free bar, free satellite) closed by three welds,
 //! under the passive joint torques (eqs. 6-7), the v-guide/ring contact (eqs. 1-3) and the push
 //! realised as joint torques `tau_H = sum over hands J_palm^T F_H` (eqs. 4-5).

@@ -1,5 +1,5 @@
-//! Posture by inverse kinematics: a stiffness-weighted least-squares root solver (MODEL.md,
-//! "kinematic coupling"; the paper's "linearized least-squares root solver").
+//! Posture by inverse kinematics: a stiffness-weighted least-squares root solver (docs/model.md,
+//! "Two couplings"; the paper's "linearized least-squares root solver").
 //!
 //! # Problem
 //! Find the joint angles `q` (n = 31) that satisfy the closure constraints `c(q) = 0` (m = 18: the right

@@ -143,7 +143,8 @@ pub fn initial_state(s: &Scenario, bar_position0: Vector3<f64>) -> [f64; STATE_L
     };
     bar.write(&mut y[..BODY_STATE_LEN]);
     let wheel = bar_position0 + s.bar.wheel_centre_body;
-    // The apexes lie in the wheel's x (MODEL.md); the ring plane is `gap` ahead of them.
+    // The apexes lie in the wheel's x (docs/model.md, "Geometry"); the ring plane is `gap` ahead
+    // of them.
     let apex_x = bar_position0.x + s.bar.guide_left_body.x;
     let ring_plane_x = apex_x + s.initial.gap;
     let sat_position = Vector3::new(

@@ -10,7 +10,8 @@
 //!
 //! # Placement of the bar
 //! In the initial posture (Table 1 angles, leg pitch signs as the scenario gives them) the wheel centre
-//! is the palms' midpoint and the bar is parallel to the world (MODEL.md). The palm targets are the rim
+//! is the palms' midpoint and the bar is parallel to the world (docs/model.md, "Initial state").
+//! The palm targets are the rim
 //! points `wheel centre -/+ r_w` along bar z with the palm orientations of the initial posture; the first
 //! solve (t = 0) moves the posture onto them.
 

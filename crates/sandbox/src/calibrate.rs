@@ -182,7 +182,7 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
         json!(format!(
             "calibrated by `sandbox calibrate` (reference engine, kinematic coupling, published constants): the gap for \
              which the left v-guide first touches at {t_target} s (paper, Results: 'the left v-guide makes contact with \
-             the satellite at 0.8 s'); MODEL.md 'Initial state'"
+             the satellite at 0.8 s'); docs/model.md 'Initial state'"
         )),
     )?;
     std::fs::write(&args.scenario, &text_gap_doc).with_context(|| format!("writing {origin}"))?;

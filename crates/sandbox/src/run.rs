@@ -383,7 +383,8 @@ pub fn run(args: RunArgs) -> Result<()> {
 pub fn default_run() -> Result<()> {
     // The paper's method first (kinematic coupling, reference engine), with the published table.
     run(RunArgs::default())?;
-    // The two-way dynamic coupling of MODEL.md on the same scenario: what none of the published
+    // The two-way dynamic coupling of docs/model.md ("Two couplings") on the same scenario: what
+    // none of the published
     // work did (the body's inertia and passive stiffness act on the bar; the force the bar actually
     // receives is reported beside the commanded push).
     println!();

@@ -1,4 +1,4 @@
-//! The validated scenario: SI units, nalgebra types, frames of MODEL.md.
+//! The validated scenario: SI units, nalgebra types, frames of docs/model.md.
 //!
 //! Produced only by [`crate::Scenario::from_json_str`]; every value here has passed the checks of
 //! [`crate::validate`], so engines may rely on positive masses, physical inertias and ordered limits.
@@ -36,7 +36,7 @@ pub struct Scenario {
 /// The satellite: one free rigid body.
 ///
 /// Body frame: principal axes at the CoM, x = spin axis. At t = 0 the body frame is parallel to the
-/// world frame (MODEL.md).
+/// world frame (docs/model.md, "Frames").
 #[derive(Debug, Clone, PartialEq)]
 pub struct Satellite {
     /// kg.
@@ -292,7 +292,7 @@ impl Astronaut {
     }
 }
 
-/// Contact law constants (eqs. 1-3 and MODEL.md), SI.
+/// Contact law constants (eqs. 1-3 and docs/model.md, "Contact law"), SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Contact {
     /// K_n, N/m.
@@ -316,7 +316,8 @@ pub struct Contact {
 /// Where the unilateral normal law of eq. 2 acts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NormalGate {
-    /// MODEL.md: whenever the apex is past the ring plane (d_n > 0), whatever its radial deviation.
+    /// docs/model.md ("Contact law"), the default: whenever the apex is past the ring plane (d_n >
+    /// 0), whatever its radial deviation.
     Ungated,
     /// Only while also |d_r| <= capture_range, i.e. while the v-guide still straddles the ring lip.
     CaptureRange,
@@ -396,7 +397,7 @@ pub enum EngineKind {
     Rapier,
 }
 
-/// How the astronaut is coupled to the bar (MODEL.md "Two couplings").
+/// How the astronaut is coupled to the bar (docs/model.md, "Two couplings").
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Coupling {
     /// The paper's method: bar and satellite under contact and hand forces, posture by IK.

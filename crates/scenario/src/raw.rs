@@ -14,7 +14,7 @@ pub struct Quantity<T> {
     pub value: T,
     /// The unit as written (`"N/m"`, `"deg"`, `"N m/deg"`, `"1"` for dimensionless).
     pub unit: String,
-    /// Where the value comes from ("Table 1", "eq. 4", "MODEL.md choice: ...").
+    /// Where the value comes from ("Table 1", "eq. 4", "docs/model.md choice: ...").
     pub source: String,
 }
 
@@ -84,7 +84,7 @@ pub struct RawContact {
     pub mu: Quantity<f64>,
     pub capture_range: Quantity<f64>,
     pub v_reg: Quantity<f64>,
-    /// Optional (absent: `"ungated"`, MODEL.md's law).
+    /// Optional (absent: `"ungated"`, the default law of docs/model.md).
     #[serde(default)]
     pub normal_gate: Option<Choice>,
 }

@@ -219,7 +219,7 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
         spin_rate: cx.scalar(&s.spin_rate, "satellite.spin_rate", "rpm", Any)?,
     };
 
-    // Bar: the paper's dimensions turned into body-frame points (MODEL.md "Geometry").
+    // Bar: the paper's dimensions turned into body-frame points (docs/model.md, "Geometry").
     let b = &raw.bar;
     let spacing = cx.scalar(&b.guide_spacing, "bar.guide_spacing", "m", Positive)?;
     let wheel_radius = 0.5 * cx.scalar(&b.wheel_diameter, "bar.wheel_diameter", "m", Positive)?;
@@ -504,7 +504,7 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
     let head_com = cx.vec3(&an.head_com, &path("head_com"), "m")?;
     let plss_com = cx.vec3(&an.plss_com, &path("plss_com"), "m")?;
 
-    // The torso: head + trunk + PLSS as one rigid segment (MODEL.md "The astronaut").
+    // The torso: head + trunk + PLSS as one rigid segment (docs/model.md, "The astronaut").
     let (torso_mass, torso_com, torso_inertia) = combine_parts(&[
         (head.0, head_com, head.1),
         (trunk.0, trunk_com, trunk.1),

@@ -41,7 +41,7 @@ pub enum Engine {
     Rapier,
 }
 
-/// How the astronaut is coupled to the bar (MODEL.md, "Two couplings").
+/// How the astronaut is coupled to the bar (docs/model.md, "Two couplings").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Coupling {

@@ -1,31 +1,4 @@
-//! The laws of the STS-49 capture task, as pure functions of states, shared by every engine.
-//!
-//! - [`contact`]: the v-guide / ring contact law (eqs. 1-3 with MODEL.md's nearest ring point,
-//!   unilateral normal, capture range and friction regularisation).
-//! - [`hand`]: the arm extension e and its rate, the normal push (eq. 4) and the counter-rotary
-//!   tangential hand forces (eq. 5).
-//! - [`joint`]: the passive joint torques (eq. 6 PD, eq. 7 stops).
-//! - [`bookkeeping`]: first/last touch and continuous-contact intervals.
-//! - [`initial`]: the placement of bar and satellite at t = 0.
-//! - [`task`]: all of the above at one instant from the scenario ([`task_forces`]), with the
-//!   wrenches on bar and satellite.
-//! - [`trajectory`]: the recorded run and its CSV form.
-//!
-//! Both engines call these functions with their own states, so a difference between engines is a
-//! difference of integration, never of the task's physics.
-//!
-//! # Conventions
-//! - SI throughout (m, kg, s, N, rad); frames of MODEL.md: world origin at the left ankle, X toward
-//!   the satellite, Y up, Z to the astronaut's right.
-//! - Body states ([`BodyState`]) are world-frame: CoM position, body-to-world quaternion, CoM
-//!   velocity and angular velocity in world coordinates.
-//! - The ring normal `n` points toward the astronaut; forces are reported as acting on the bar,
-//!   with the equal and opposite force on the satellite at the same world point.
-//!
-//! # What this crate does not do
-//! - No integration, no kinematics of the astronaut: callers supply states, the shoulder
-//!   midpoint and joint coordinates.
-//! - No filesystem: CSV goes to an `impl Write` and comes from a `&str`.
+#![doc = include_str!("../README.md")]
 
 pub mod body;
 pub mod bookkeeping;

@@ -1,9 +1,10 @@
 //! Tests of the faceted ring and v-guide shapes.
 use super::*;
 
-/// The model's interface ring radius (MODEL.md: r_s = 1.175 m); a literal only in this test.
+/// The model's interface ring radius (docs/model.md, "Geometry": r_s = 1.175 m); a literal only in
+/// this test.
 const R_S: f64 = 1.175;
-/// The faceting bound (0.1 mm).
+/// The faceting bound the ring shape is built to (0.1 mm).
 const FACETING_BOUND: f64 = 1e-4;
 
 fn ring() -> RingGeometry {

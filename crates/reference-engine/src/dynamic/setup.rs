@@ -32,7 +32,8 @@ pub(crate) fn initial_state(
     let sat = astro.free_body("satellite")?;
     let bar_frame = model.frame_index("bar")?;
 
-    // Bar parallel to the world with its wheel centre at the palms' midpoint (MODEL.md).
+    // Bar parallel to the world with its wheel centre at the palms' midpoint (docs/model.md,
+    // "Initial state").
     let palm_l = frame_placement(model, &ws, astro.frames.left_palm);
     let palm_r = frame_placement(model, &ws, astro.frames.right_palm);
     let mid = (palm_l.translation + palm_r.translation) * 0.5;
