@@ -20,16 +20,26 @@ set -euo pipefail
 dir="${EVA_SLURM_DIR:-${TMPDIR:-/tmp}/eva-slurm}"
 port="${EVA_SLURM_PORT:-16817}"
 conf="$dir/etc/slurm.conf"
+# The client commands the script runs (scontrol, sinfo, scancel, squeue) talk to this cluster.
+export SLURM_CONF="$conf"
 # How long a daemon may take to come up or go down, in tenths of a second.
 wait_tenths=300
 
 say() { echo "slurm-local: $*" >&2; }
 
-pid_of() { # pid_of NAME: the pid in NAME's pid file, if that process is alive
-  local f="$dir/run/$1.pid" pid
-  [ -s "$f" ] || return 1
-  pid="$(cat "$f")"
-  [ -n "$pid" ] && kill -0 "$pid" 2>/dev/null && echo "$pid"
+recorded() { # recorded NAME: the pid written when NAME was launched
+  cat "$dir/run/$1.pid" 2>/dev/null
+}
+
+alive() { [ -n "$1" ] && kill -0 "$1" 2>/dev/null; }
+
+pid_of() { # pid_of NAME: NAME's recorded pid, if that process runs with this cluster's files
+  local pid
+  pid="$(recorded "$1")" && alive "$pid" || return 1
+  # A stale pid file (after a reboot) may name an unrelated process that reused the pid:
+  # every daemon launched here has $dir on its command line.
+  tr '\0' ' ' <"/proc/$pid/cmdline" 2>/dev/null | grep -qF -- "$dir" || return 1
+  echo "$pid"
 }
 
 print_env() {
@@ -39,17 +49,17 @@ print_env() {
 
 show_logs() {
   local f
-  for f in "$dir"/log/*.log; do
+  for f in "$dir"/log/*; do
     [ -f "$f" ] || continue
     echo "===== $f (last 40 lines) ====="
     tail -n 40 "$f"
   done
 }
 
-answers() { SLURM_CONF="$conf" scontrol ping 2>/dev/null | grep -q 'is UP'; }
+answers() { scontrol ping 2>/dev/null | grep -q 'is UP'; }
 
 node_idle() { # the node has registered and can take jobs
-  SLURM_CONF="$conf" sinfo -h -N -o '%T' 2>/dev/null | grep -Eq '^(idle|mixed|allocated)'
+  sinfo -h -N -o '%T' 2>/dev/null | grep -Eq '^(idle|mixed|allocated)'
 }
 
 running() {
@@ -58,7 +68,11 @@ running() {
 
 stop_one() { # stop_one NAME: SIGTERM to the pid in its pid file, SIGKILL if it outlives the wait
   local name="$1" pid i
-  pid="$(pid_of "$name")" || { rm -f "$dir/run/$name.pid"; return 0; }
+  if ! pid="$(pid_of "$name")"; then
+    # Just launched and not yet exec'd into the daemon (a failure right after launch).
+    sleep 0.2
+    pid="$(pid_of "$name")" || { rm -f "$dir/run/$name.pid"; return 0; }
+  fi
   kill -TERM "$pid" 2>/dev/null || true
   for ((i = 0; i < wait_tenths; i++)); do
     kill -0 "$pid" 2>/dev/null || break
@@ -73,17 +87,40 @@ stop_one() { # stop_one NAME: SIGTERM to the pid in its pid file, SIGKILL if it 
 }
 
 stop_all() {
-  # Reverse order of start: jobs end with slurmd, then the controller, then authentication.
+  local i
+  # Jobs still running (a failed test's) are cancelled first, so no job step outlives slurmd.
+  if pid_of slurmctld >/dev/null; then
+    scancel --partition=local 2>/dev/null || true
+    for ((i = 0; i < wait_tenths; i++)); do
+      [ -z "$(squeue -h -o %i 2>/dev/null)" ] && break
+      sleep 0.1
+    done
+  fi
+  # Reverse order of start: the node daemon, then the controller, then authentication.
   stop_one slurmd
   stop_one slurmctld
   stop_one munged
 }
 
-wait_for() { # wait_for WHAT COMMAND...: poll COMMAND until it succeeds
-  local what="$1" i
+launch() { # launch NAME COMMAND...: a daemon in the foreground of its own session, pid recorded
+  local name="$1"
   shift
+  # setsid: a Ctrl-C or hangup meant for the calling shell does not reach the daemon; it is
+  # stopped by its pid. The script is not a process-group leader, so setsid execs in place and
+  # $! is the daemon's own pid.
+  setsid "$@" </dev/null >>"$dir/log/$name.out" 2>&1 &
+  echo "$!" >"$dir/run/$name.pid"
+}
+
+wait_for() { # wait_for NAME WHAT COMMAND...: poll COMMAND until it succeeds while NAME runs
+  local name="$1" what="$2" i
+  shift 2
   for ((i = 0; i < wait_tenths; i++)); do
     if "$@"; then return 0; fi
+    if ! alive "$(recorded "$name")"; then
+      say "$name exited before $what"
+      return 1
+    fi
     sleep 0.1
   done
   say "timed out after $((wait_tenths / 10)) s waiting for $what"
@@ -114,8 +151,9 @@ AuthInfo=socket=$dir/munge/munge.socket
 CredType=cred/munge
 StateSaveLocation=$dir/state
 SlurmdSpoolDir=$dir/spool
-SlurmctldPidFile=$dir/run/slurmctld.pid
-SlurmdPidFile=$dir/run/slurmd.pid
+# The daemons' own pid files; the script stops them by the pids it recorded at launch (run/*.pid).
+SlurmctldPidFile=$dir/run/slurmctld.daemon.pid
+SlurmdPidFile=$dir/run/slurmd.daemon.pid
 SlurmctldLogFile=$dir/log/slurmctld.log
 SlurmdLogFile=$dir/log/slurmd.log
 SlurmctldDebug=info
@@ -126,6 +164,7 @@ TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
 AccountingStorageType=accounting_storage/none
 MpiDefault=none
+MailProg=/bin/true
 SwitchType=switch/none
 SchedulerType=sched/backfill
 SelectType=select/cons_tres
@@ -161,15 +200,15 @@ start() {
   # From here on a failure stops whatever has been started and prints the logs.
   trap 'say "start failed"; show_logs >&2; stop_all; exit 1' ERR
 
-  munged --socket="$dir/munge/munge.socket" --key-file="$dir/munge/munge.key" \
-    --pid-file="$dir/run/munged.pid" --log-file="$dir/log/munged.log" \
-    --seed-file="$dir/munge/munged.seed"
-  wait_for munged pid_of munged >/dev/null
+  launch munged munged --foreground --socket="$dir/munge/munge.socket" \
+    --key-file="$dir/munge/munge.key" --pid-file="$dir/run/munged.daemon.pid" \
+    --log-file="$dir/log/munged.log" --seed-file="$dir/munge/munged.seed"
+  wait_for munged "its socket" test -S "$dir/munge/munge.socket"
   # -i: no saved state to recover (the state directory was just emptied).
-  SLURM_CONF="$conf" slurmctld -i
-  wait_for "slurmctld to answer" answers
-  SLURM_CONF="$conf" slurmd -N "$(hostname -s)"
-  wait_for "the node to register" node_idle
+  launch slurmctld slurmctld -D -i -f "$conf"
+  wait_for slurmctld "answering" answers
+  launch slurmd slurmd -D -f "$conf" -N "$(hostname -s)"
+  wait_for slurmd "the node registering" node_idle
   trap - ERR
   say "up in $dir: munged $(pid_of munged), slurmctld $(pid_of slurmctld), slurmd $(pid_of slurmd)"
   print_env
