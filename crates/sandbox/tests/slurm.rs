@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+use std::sync::Once;
 use std::thread::sleep;
 use std::time::{Duration, Instant};
 
@@ -24,7 +25,7 @@ const SHARDS: usize = 3;
 const CANCELLED: usize = 1;
 /// Bound on every wait for the scheduler. The whole array needs a few seconds of CPU; beyond this
 /// the cluster is stuck (node down, job held) and the test fails with the logs instead of hanging.
-const TIMEOUT: Duration = Duration::from_secs(600);
+const TIMEOUT: Duration = Duration::from_secs(300);
 const POLL: Duration = Duration::from_millis(20);
 
 fn workspace() -> PathBuf {
@@ -105,11 +106,25 @@ fn cluster() -> Option<()> {
             } else {
                 "no Slurm on this machine (sbatch not found) and EVA_SLURM is not set"
             };
-            let _ = writeln!(
-                std::io::stderr(),
-                "slurm test did not run: {why}; see docs/scale-out.md"
-            );
+            static SAID: Once = Once::new();
+            SAID.call_once(|| {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "slurm tests did not run: {why}; see docs/scale-out.md"
+                );
+            });
             return None;
+        }
+    }
+    if let Some(conf) = std::env::var_os("SLURM_CONF") {
+        // scontrol would retry a missing configuration file for a minute before saying so.
+        if !Path::new(&conf).is_file() {
+            panic!(
+                "EVA_SLURM=required but SLURM_CONF = {} is not a file (the cluster did not \
+                 start?)\n{}",
+                Path::new(&conf).display(),
+                daemon_logs()
+            );
         }
     }
     let ping = Command::new("scontrol").arg("ping").output();
