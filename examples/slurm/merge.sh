@@ -12,7 +12,7 @@
 set -euo pipefail
 
 if [ $# -ne 4 ]; then
-  echo "usage: $0 STUDY.json SHARD_DIR OUT_DIR N" >&2
+  echo "usage: merge.sh STUDY.json SHARD_DIR OUT_DIR N" >&2
   exit 2
 fi
 study="$1"

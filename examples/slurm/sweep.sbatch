@@ -5,8 +5,9 @@
 #
 # Task I runs the cases whose id is I mod N into OUT_DIR/results-shard-I-of-N.jsonl. A task that
 # was cancelled, timed out or lost its node is rerun with the same command and `--array=I`: the
-# shard resumes, keeping every finished case. OUT_DIR must be on a filesystem every node sees.
-# `sandbox` is taken from $SANDBOX, else from PATH; it uses the task's CPUs (--cpus-per-task).
+# shard resumes, keeping every finished case. Relative paths are relative to the directory
+# sbatch ran in; STUDY.json, its scenario and OUT_DIR must be on a filesystem every node sees.
+# `sandbox` is $SANDBOX, else the one on PATH; it runs on the task's CPUs (--cpus-per-task).
 # Join the shards with merge.sh once every task has finished.
 #SBATCH --job-name=sandbox-sweep
 #SBATCH --cpus-per-task=1
@@ -14,7 +15,7 @@
 set -euo pipefail
 
 if [ $# -ne 3 ]; then
-  echo "usage: sbatch --array=0-<N-1> $0 STUDY.json OUT_DIR N" >&2
+  echo "usage: sbatch --array=0-<N-1> sweep.sbatch STUDY.json OUT_DIR N" >&2
   exit 2
 fi
 study="$1"

@@ -295,14 +295,15 @@ fn array_with_a_cancelled_task_resumed_merges_to_the_unsharded_bytes() {
     let array = format!("--array=0-{}", SHARDS - 1);
     let job = sbatch(&[&array, &output, sweep, LONG_STUDY, shards_s, &n]);
 
-    // Cancel one task once it has written a case, long before it has finished its shard.
+    // Cancel one task once a quarter of its shard is written, long before it has finished.
     let shard_file = shards.join(format!("results-shard-{CANCELLED}-of-{SHARDS}.jsonl"));
     let task = format!("{job}_{CANCELLED}");
+    let cancel_at = in_shard / 4;
     let start = Instant::now();
-    while records(&shard_file) == 0 {
+    while records(&shard_file) < cancel_at {
         if start.elapsed() > TIMEOUT {
             panic!(
-                "{task} wrote no case in {TIMEOUT:?}\n{}",
+                "{task} wrote fewer than {cancel_at} cases in {TIMEOUT:?}\n{}",
                 diagnose(&job, &logs)
             );
         }
@@ -312,7 +313,7 @@ fn array_with_a_cancelled_task_resumed_merges_to_the_unsharded_bytes() {
     let after_cancel = wait(&job, &logs);
     let kept = records(&shard_file);
     assert!(
-        (1..in_shard).contains(&kept),
+        (cancel_at..in_shard).contains(&kept),
         "{task} was not cancelled mid-run: {kept} of {in_shard} cases written"
     );
     let expected: Vec<(String, String)> = (0..SHARDS)
@@ -395,4 +396,21 @@ fn merge_as_a_dependent_job_matches_the_unsharded_bytes() {
     assert_completed(&job, &array_states, &logs);
     assert_eq!(array_states.len(), SHARDS, "array tasks: {array_states:?}");
     assert_same_bytes(&merged, &reference);
+}
+
+/// `docs/scale-out.md` quotes both recipe files whole; the quotes stay equal to the files.
+#[test]
+fn docs_quote_the_shipped_recipe_files() {
+    let read = |path: PathBuf| {
+        std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    };
+    let doc = read(workspace().join("docs/scale-out.md"));
+    for name in ["sweep.sbatch", "merge.sh"] {
+        let file = read(workspace().join("examples/slurm").join(name));
+        let quote = format!("`examples/slurm/{name}`:\n\n```bash\n{file}```\n");
+        assert!(
+            doc.contains(&quote),
+            "docs/scale-out.md does not quote examples/slurm/{name} as it is"
+        );
+    }
 }
