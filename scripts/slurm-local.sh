@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # A single-node Slurm cluster in a temporary directory, for running the shipped job-array recipe
-# (examples/slurm/) on a real scheduler: munged, slurmctld and slurmd, this host's CPUs, one partition.
+# (examples/slurm/) on a real scheduler: munged, slurmctld and slurmd, this host's CPUs, one
+# partition.
 #
 #   scripts/slurm-local.sh start    bring the cluster up (does nothing if it already answers)
 #   scripts/slurm-local.sh stop     stop every daemon by its own pid, remove the directory
 #   scripts/slurm-local.sh status   exit 0 if all three daemons run and slurmctld answers
-#   scripts/slurm-local.sh env      the variables a shell needs: eval "$(scripts/slurm-local.sh env)"
+#   scripts/slurm-local.sh env      the exports a shell needs: eval "$(scripts/slurm-local.sh env)"
 #   scripts/slurm-local.sh logs     print the daemons' logs
 #
 # Everything (config, munge key and socket, state, spool, pid files, logs) lives in $EVA_SLURM_DIR
@@ -102,7 +103,7 @@ stop_all() {
   stop_one munged
 }
 
-launch() { # launch NAME COMMAND...: a daemon in the foreground of its own session, pid recorded
+launch() { # launch NAME COMMAND...: a daemon in the foreground, detached, pid recorded
   local name="$1"
   shift
   # setsid: a Ctrl-C or hangup meant for the calling shell does not reach the daemon; it is
@@ -185,7 +186,7 @@ start() {
   fi
   for cmd in munged slurmctld slurmd scontrol sinfo; do
     command -v "$cmd" >/dev/null 2>&1 || {
-      say "\`$cmd\` not found: install Debian's slurm-wlm and munge (apt-get install slurm-wlm munge)"
+      say "\`$cmd\` not found: install Debian's packages (apt-get install slurm-wlm munge)"
       return 1
     }
   done

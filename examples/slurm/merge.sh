@@ -1,8 +1,8 @@
 #!/bin/bash
 # Join the shards written by sweep.sbatch into one results file, tables and plots.
 #
-#   sbatch --dependency=afterok:<array job id> examples/slurm/merge.sh STUDY.json SHARD_DIR OUT_DIR N
-#   bash examples/slurm/merge.sh STUDY.json SHARD_DIR OUT_DIR N      (or directly, once the array is done)
+#   sbatch --dependency=afterok:<array job id> examples/slurm/merge.sh STUDY.json SHARD_DIR OUT N
+#   bash examples/slurm/merge.sh STUDY.json SHARD_DIR OUT N     (by hand, once the array is done)
 #
 # Reads SHARD_DIR/results-shard-{0..N-1}-of-N.jsonl; `sandbox merge` fails if a shard file is
 # missing, reports cases no shard holds, and refuses two different records for one case.
@@ -12,7 +12,7 @@
 set -euo pipefail
 
 if [ $# -ne 4 ]; then
-  echo "usage: merge.sh STUDY.json SHARD_DIR OUT_DIR N" >&2
+  echo "usage: merge.sh STUDY.json SHARD_DIR OUT N" >&2
   exit 2
 fi
 study="$1"

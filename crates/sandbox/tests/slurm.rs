@@ -338,7 +338,8 @@ fn array_with_a_cancelled_task_resumed_merges_to_the_unsharded_bytes() {
     let rerun_log = std::fs::read_to_string(logs.join(format!("{rerun}_{CANCELLED}.out")))
         .expect("resubmitted task's output");
     let resumed = format!(
-        "{in_shard} cases in shard {CANCELLED}/{SHARDS} of {n_cases}, {kept} already done, {} to run",
+        "{in_shard} cases in shard {CANCELLED}/{SHARDS} of {n_cases}, \
+         {kept} already done, {} to run",
         in_shard - kept
     );
     assert!(
