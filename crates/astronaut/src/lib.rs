@@ -14,3 +14,6 @@ pub use tree::{
     default_right_foot_inertia, AnatomicalJointKind, Astronaut, AstronautFrames, AstronautJoint,
     AstronautSpec, BallJoints, FreeBodySpec, JointSpec, SegmentSpec,
 };
+
+#[cfg(test)]
+mod tests;

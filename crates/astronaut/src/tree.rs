@@ -705,6 +705,3 @@ fn add_joint(
         }
     }
 }
-
-#[cfg(test)]
-mod tests;

@@ -1,12 +1,14 @@
 //! Unit tests of the astronaut builder: sizes, the anatomical angle convention on every joint whatever
 //! the tree direction, zero-posture geometry, and agreement of the Euler-chain and quaternion models.
 
-use super::*;
 use crate::angles::ryp_matrix;
 use crate::from_scenario::spec_from_scenario;
+use crate::tree::*;
 use multibody::crba::crba;
 use multibody::kinematics::{forward_kinematics, frame_placement};
+use multibody::Workspace;
 use nalgebra::{DMatrix, DVector};
+use nalgebra::{Matrix3, Vector3};
 
 /// Pure round-off of a dozen composed rotations.
 const TOL_KINEMATICS: f64 = 1e-12;
@@ -15,7 +17,7 @@ const TOL_MASS_MATRIX: f64 = 1e-11;
 
 fn scenario() -> scenario::Scenario {
     scenario::Scenario::from_json_str(
-        include_str!("../../../../assets/sts49.json"),
+        include_str!("../../../assets/sts49.json"),
         "assets/sts49.json",
     )
     .expect("the shipped asset is valid")
