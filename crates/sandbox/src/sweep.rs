@@ -20,7 +20,7 @@ use crate::sweep_plots;
 pub struct SweepArgs {
     /// Study file (JSON), e.g. assets/studies/compliance.json.
     pub study: PathBuf,
-    /// Output directory [default: `out/studies/<study name>`].
+    /// Output directory [default: out/studies/ followed by the study's name].
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only shard I of N (0-based, e.g. `--shard $SLURM_ARRAY_TASK_ID/8`); join with `sandbox merge`.
