@@ -55,7 +55,12 @@ fn architecture_md_names_every_crate() {
 
 #[test]
 fn reference_solver_never_depends_on_rapier() {
-    for krate in ["multibody", "reference-engine", "inverse-dynamics"] {
+    for krate in [
+        "multibody",
+        "astronaut",
+        "reference-engine",
+        "inverse-dynamics",
+    ] {
         let deps = normal_dependencies(krate);
         for banned in ["rapier3d-f64", "rapier3d", "parry3d-f64", "rapier-engine"] {
             assert!(
@@ -63,6 +68,16 @@ fn reference_solver_never_depends_on_rapier() {
                 "{krate} depends on {banned}"
             );
         }
+    }
+}
+
+#[test]
+fn multibody_is_generic() {
+    // The solver knows no scenario: the astronaut crate builds the STS-49 tree on top of it.
+    let ours = crate_dirs();
+    let deps = normal_dependencies("multibody");
+    for d in deps {
+        assert!(!ours.contains(&d), "multibody depends on our crate {d}");
     }
 }
 

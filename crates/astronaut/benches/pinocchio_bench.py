@@ -4,7 +4,8 @@
 Builds the models with the golden-vector script's independent builder, then times rnea, crba and aba
 (best of 7 repeats of 20000 calls each) at a seeded random state. The figures include the Python-binding
 call overhead (argument conversion, GIL), estimated by timing `computeTotalMass` (O(n) trivial work) and
-reported beside them. Run from the repository root, in the same session as `cargo bench -p astronaut`:
+reported beside them. Run from the repository root, right after
+`cargo bench -p astronaut --bench algorithms`, so both see the same machine load:
 
     python3 crates/astronaut/benches/pinocchio_bench.py
 """

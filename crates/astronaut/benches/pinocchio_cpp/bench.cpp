@@ -1,5 +1,5 @@
 // Pinocchio C++ timing of RNEA, CRBA and ABA on the STS-49 models exported by export_models.py, for the
-// README's ratios against our criterion benchmarks (run both in the same session: see run.sh).
+// ratios against our criterion benchmarks in docs/benchmarks.md (run both back to back: see run.sh).
 // Timing: 31 batches of 20000 calls each at one seeded random state; prints the median batch (comparable
 // with criterion's estimate) and the fastest batch (least disturbed by other load on the machine).
 #include <pinocchio/algorithm/aba.hpp>
