@@ -21,16 +21,6 @@ pub(crate) fn atan2_acc<const FMA: bool>(y: f64, x: f64) -> f64 {
     atan2_rest::<FMA>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k])
 }
 
-/// The table index of [`atan2_acc`]: the nearest `k/64` to `min(|x|, |y|)/max(|x|, |y|)`, in the
-/// second release's form (saturating `as i32`; the same values as [`table_slot`] of
-/// [`atan2_index_f64`]), kept for that release's benchmarked kernel.
-#[inline(always)]
-pub(crate) fn atan2_index_round2(y: f64, x: f64) -> usize {
-    let (ax, ay) = (x.abs(), y.abs());
-    let t = ax.min(ay) / ax.max(ay);
-    ((t * 64.0 + 0.5) as i32).clamp(0, 64) as usize
-}
-
 /// The table index of [`atan2_acc`] (the nearest `k/64` to `min(|x|, |y|)/max(|x|, |y|)`) as an
 /// integral `f64` in `[0, 64]`, without any integer conversion (so that it
 /// vectorises cheaply: Rust's saturating `as i32` costs a dozen instructions per SIMD lane group).
@@ -41,7 +31,7 @@ pub(crate) fn atan2_index_f64(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let t = ax.min(ay) / ax.max(ay);
     // t*64 + 0.5 >= 0, so truncation is the floor; `max` first maps NaN (0/0) to 0, `min` keeps
-    // the index in range: the same index as [`atan2_index_round2`].
+    // the index in range.
     (t * 64.0 + 0.5).trunc().max(0.0).min(64.0)
 }
 
@@ -128,6 +118,14 @@ mod tests {
 
     /// libm's atan2 is within 1 ulp of the exact value, ours within 0.51: they may differ by 1.
     const TOL_VS_LIBM_ULP: f64 = 1.0;
+
+    /// The table index in its plain form (round to nearest through Rust's saturating cast, NaN to
+    /// 0), against which the conversion-free [`atan2_index_f64`] is checked.
+    fn nearest_index_by_cast(y: f64, x: f64) -> usize {
+        let (ax, ay) = (x.abs(), y.abs());
+        let t = ax.min(ay) / ax.max(ay);
+        ((t * 64.0 + 0.5) as i32).clamp(0, 64) as usize
+    }
 
     fn ulp(v: f64) -> f64 {
         let a = v.abs();
@@ -222,7 +220,11 @@ mod tests {
         for (y, x) in cases {
             let kf = atan2_index_f64(y, x);
             let k = table_slot(kf);
-            assert_eq!(k, atan2_index_round2(y, x), "atan2 index at ({y:e}, {x:e})");
+            assert_eq!(
+                k,
+                nearest_index_by_cast(y, x),
+                "atan2 index at ({y:e}, {x:e})"
+            );
             assert_eq!(kf, k as f64, "index as f64 at ({y:e}, {x:e})");
         }
     }

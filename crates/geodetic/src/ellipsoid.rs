@@ -154,6 +154,15 @@ impl Ellipsoid {
     }
 
     /// An ellipsoid from its semi-axes (m): requires finite a > 0 and 0 < b <= a (b = a is a sphere).
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// let moon = Ellipsoid::from_axes(1_737_400.0, 1_737_400.0)?;
+    /// assert_eq!(moon.f(), 0.0);
+    /// let err = Ellipsoid::from_axes(1.0, 2.0).unwrap_err();
+    /// assert_eq!(err.to_string(), "ellipsoid `b` = 2.0: must be finite with 0 < b <= a");
+    /// # Ok::<(), geodetic::GeodeticError>(())
+    /// ```
     pub fn from_axes(a: f64, b: f64) -> Result<Ellipsoid, GeodeticError> {
         if !(a.is_finite() && a > 0.0) {
             return Err(GeodeticError::InvalidEllipsoid {
@@ -184,6 +193,14 @@ impl Ellipsoid {
     /// An ellipsoid from the equatorial radius a (m) and the inverse flattening 1/f.
     ///
     /// `inv_f` must be finite and >= 1; `f64::INFINITY` gives a sphere.
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// let mars = Ellipsoid::from_a_inv_f(3_396_190.0, 169.894)?;
+    /// assert!((mars.b() - 3_376_200.0).abs() < 1.0);
+    /// assert!(Ellipsoid::from_a_inv_f(6e6, 0.5).is_err());
+    /// # Ok::<(), geodetic::GeodeticError>(())
+    /// ```
     pub fn from_a_inv_f(a: f64, inv_f: f64) -> Result<Ellipsoid, GeodeticError> {
         if inv_f.is_nan() || inv_f < 1.0 {
             return Err(GeodeticError::InvalidEllipsoid {
@@ -217,27 +234,57 @@ impl Ellipsoid {
     }
 
     /// Equatorial semi-axis a (m).
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert_eq!(Ellipsoid::WGS84.a(), 6_378_137.0);
+    /// ```
     pub fn a(&self) -> f64 {
         self.a
     }
     /// Polar semi-axis b (m).
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert!((Ellipsoid::WGS84.b() - 6_356_752.314_245_179).abs() < 1e-9);
+    /// ```
     pub fn b(&self) -> f64 {
         self.b
     }
     /// Flattening f = (a - b)/a.
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert!((1.0 / Ellipsoid::WGS84.f() - 298.257_223_563).abs() < 1e-6);
+    /// ```
     pub fn f(&self) -> f64 {
         (self.a - self.b) / self.a
     }
     /// First eccentricity squared e^2 = 1 - b^2/a^2.
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert!((Ellipsoid::WGS84.e2() - 6.694_379_990_141_3e-3).abs() < 1e-15);
+    /// ```
     pub fn e2(&self) -> f64 {
         self.e2
     }
     /// Second eccentricity squared e'^2 = a^2/b^2 - 1.
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert!((Ellipsoid::WGS84.ep2() - 6.739_496_742_276_4e-3).abs() < 1e-15);
+    /// ```
     pub fn ep2(&self) -> f64 {
         self.ep2
     }
     /// Radius of the focal disk a e^2 (m): inside it, on the equatorial plane, two mirror points are
     /// nearest and the latitude sign is a convention.
+    ///
+    /// ```
+    /// use geodetic::Ellipsoid;
+    /// assert!((Ellipsoid::WGS84.focal_radius() - 42_697.67).abs() < 0.01);
+    /// ```
     pub fn focal_radius(&self) -> f64 {
         self.ae2
     }

@@ -57,11 +57,7 @@
 //!   latitude and longitude of the direction in which the point went to infinity: each infinite
 //!   coordinate counts as +-1 and each finite one as 0.
 
-use crate::atan::{
-    atan2_acc, atan2_index_f64, atan2_index_round2, atan2_rest, table_slot, ATAN_K64_HI,
-    ATAN_K64_LO,
-};
-use crate::atan_table::ATAN_K64;
+use crate::atan::{atan2_acc, atan2_index_f64, atan2_rest, table_slot, ATAN_K64_HI, ATAN_K64_LO};
 use crate::dd::{cbrt_ge1, two_prod, two_prod_x, two_sum};
 use crate::{Ecef, Ellipsoid, Geodetic};
 use multiversion::multiversion;
@@ -92,12 +88,20 @@ const CORE_MAX_ITER: usize = 1100;
 /// equator at the reference meridian. Returns geodetic latitude and longitude in radians
 /// (latitude in `[-pi/2, pi/2]`, longitude in `[-pi, pi]`) and the height along the ellipsoid normal
 /// in metres, negative inside. See the module docs for the conventions at the special points.
+///
+/// ```
+/// use geodetic::{to_geodetic, Ecef, Ellipsoid};
+/// // 1 m from the centre: the nearest point of the ellipsoid is near the north pole, not the equator.
+/// let g = to_geodetic(&Ellipsoid::WGS84, Ecef { x: 1.0, y: 0.0, z: 0.0 });
+/// assert!((g.lat.to_degrees() - 89.998_662_604).abs() < 1e-9);
+/// assert!((g.h + 6_356_752.314).abs() < 1e-3);
+/// ```
 #[must_use]
 pub fn to_geodetic(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     if fma_available() {
         to_geodetic_fma(ell, p)
     } else {
-        to_geodetic_impl::<true, false>(ell, p)
+        to_geodetic_impl::<false>(ell, p)
     }
 }
 
@@ -119,7 +123,7 @@ fn fma_available() -> bool {
 /// only slow, since `mul_add` then calls libm).
 #[multiversion(targets("x86_64+avx2+fma"))]
 fn to_geodetic_fma(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    to_geodetic_impl::<true, true>(ell, p)
+    to_geodetic_impl::<true>(ell, p)
 }
 
 /// The fast path with Dekker's products (`false`) or fused ones (`true`): must agree bit for bit.
@@ -127,23 +131,15 @@ fn to_geodetic_fma(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 #[must_use]
 pub fn to_geodetic_with_fma(ell: &Ellipsoid, p: Ecef, fma: bool) -> Geodetic {
     if fma {
-        to_geodetic_impl::<true, true>(ell, p)
+        to_geodetic_impl::<true>(ell, p)
     } else {
-        to_geodetic_impl::<true, false>(ell, p)
+        to_geodetic_impl::<false>(ell, p)
     }
 }
 
-/// The previous release's scalar path (Sofair's closed form for every main-path point, no fast
-/// front end), kept only so that the benchmarks time old against new in one run.
-#[doc(hidden)]
-#[must_use]
-pub fn to_geodetic_previous(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    to_geodetic_impl::<false, false>(ell, p)
-}
-
-/// [`to_geodetic`] with (`FAST`) or without the Bowring front end of [`fast_lane`].
+/// [`to_geodetic`] with Dekker's (`FMA = false`) or fused error-free products.
 #[inline(always)]
-fn to_geodetic_impl<const FAST: bool, const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
+fn to_geodetic_impl<const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     let Ecef { x, y, z } = p;
     if x.is_nan() || y.is_nan() || z.is_nan() {
         return Geodetic {
@@ -155,11 +151,7 @@ fn to_geodetic_impl<const FAST: bool, const FMA: bool>(ell: &Ellipsoid, p: Ecef)
     if x.is_infinite() || y.is_infinite() || z.is_infinite() {
         return at_infinity(x, y, z);
     }
-    let lon = if FAST {
-        longitude::<FMA>(x, y)
-    } else {
-        y.atan2(x)
-    };
+    let lon = longitude::<FMA>(x, y);
     if x.abs().max(y.abs()).max(z.abs()) > HUGE {
         // r itself could overflow: go straight to the far path on the scaled point.
         let (xs, ys, zs) = (x * FAR_SCALE_DOWN, y * FAR_SCALE_DOWN, z * FAR_SCALE_DOWN);
@@ -173,7 +165,7 @@ fn to_geodetic_impl<const FAST: bool, const FMA: bool>(ell: &Ellipsoid, p: Ecef)
     } else {
         planar_radius_lo(x, y, r)
     };
-    let (lat_abs, h) = meridian::<FAST, FMA>(ell, r, r_lo, z.abs());
+    let (lat_abs, h) = meridian::<FMA>(ell, r, r_lo, z.abs());
     // z = -0 counts as +0: the focal-disk and centre conventions return the positive latitude.
     let lat = if z < 0.0 { -lat_abs } else { lat_abs };
     Geodetic { lat, lon, h }
@@ -272,12 +264,7 @@ fn at_infinity(x: f64, y: f64, z: f64) -> Geodetic {
 
 /// Latitude (>= 0) and height for the meridian point `(r + r_lo, z)`, `r >= 0`, `z >= 0`, finite.
 #[inline(always)]
-pub(crate) fn meridian<const FAST: bool, const FMA: bool>(
-    ell: &Ellipsoid,
-    r: f64,
-    r_lo: f64,
-    z: f64,
-) -> (f64, f64) {
+pub(crate) fn meridian<const FMA: bool>(ell: &Ellipsoid, r: f64, r_lo: f64, z: f64) -> (f64, f64) {
     let sc = &ell.s;
     if r == 0.0 {
         // On the axis (and at the centre): the pole on the same side is nearest.
@@ -297,11 +284,9 @@ pub(crate) fn meridian<const FAST: bool, const FMA: bool>(
     if z == 0.0 {
         return equatorial_plane(ell, rs, rs_lo);
     }
-    if FAST {
-        let (nx, nz, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
-        if ok {
-            return (atan2_acc::<FMA>(nz, nx), h);
-        }
+    let (nx, nz, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
+    if ok {
+        return (atan2_acc::<FMA>(nz, nx), h);
     }
     meridian_general(ell, rs, rs_lo, zs)
 }
@@ -831,188 +816,6 @@ fn staged_chunk<const FMA: bool>(
     for i in 0..n {
         if !ok[i] {
             pout[i] = to_geodetic(ell, pin[i]);
-        }
-    }
-}
-
-/// The kernel of the second release (scratch zeroed per chunk, branchy store), bit-for-bit the
-/// same results as [`to_geodetic_staged`]; kept only so that the benchmarks time old against new.
-pub(crate) fn to_geodetic_staged_round2(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geodetic]) {
-    if fma_available() {
-        to_geodetic_staged_round2_fma(ell, input, out);
-    } else {
-        for (pin, pout) in input.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-            staged_chunk_round2::<false>(ell, pin, pout);
-        }
-    }
-}
-
-/// [`to_geodetic_staged_round2`] compiled for AVX2+FMA (and AVX-512).
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn to_geodetic_staged_round2_fma(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geodetic]) {
-    for (pin, pout) in input.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-        staged_chunk_round2::<true>(ell, pin, pout);
-    }
-}
-
-#[inline(always)]
-fn staged_chunk_round2<const FMA: bool>(ell: &Ellipsoid, pin: &[Ecef], pout: &mut [Geodetic]) {
-    // `min(CHUNK)` lets the compiler drop every bounds check in the stage loops.
-    let n = pin.len().min(pout.len()).min(CHUNK);
-    let sc = &ell.s;
-    let mut rs = [0.0_f64; CHUNK];
-    let mut rl = [0.0_f64; CHUNK];
-    let mut zs = [0.0_f64; CHUNK];
-    let mut nxs = [0.0_f64; CHUNK];
-    let mut nzs = [0.0_f64; CHUNK];
-    let mut hs = [0.0_f64; CHUNK];
-    let mut ok = [false; CHUNK];
-    let sphere = ell.e2 == 0.0;
-    // Stage 1: meridian coordinates and the range test (the same tests as `to_geodetic` and
-    // `meridian`).
-    for i in 0..n {
-        let p = pin[i];
-        let mxy = p.x.abs().max(p.y.abs());
-        let z = p.z.abs();
-        let r = (p.x * p.x + p.y * p.y).sqrt();
-        // `&` rather than `&&` and no branch around the low part (garbage, never used, on lanes
-        // that are not `good`): the loop stays branch-free.
-        let good = (mxy > 1e-140)
-            & (mxy < 1e140)
-            & (z > 0.0)
-            & (z < HUGE)
-            & (r.max(z) * sc.inv_unit <= FAR_IN_A)
-            & !sphere
-            & fused_ok(p.x, p.y);
-        let r_lo = planar_radius_lo_unchecked_x::<FMA>(p.x, p.y, r);
-        rs[i] = r * sc.inv_unit;
-        rl[i] = r_lo * sc.inv_unit;
-        zs[i] = z * sc.inv_unit;
-        ok[i] = good;
-    }
-    // Stage 2: the fast lane (Bowring start, certified double-double Newton step, height).
-    for i in 0..n {
-        let (nx, nz, h, good) = fast_lane::<FMA>(ell, rs[i], rl[i], zs[i]);
-        nxs[i] = nx;
-        nzs[i] = nz;
-        hs[i] = h;
-        ok[i] &= good;
-    }
-    // Stage 3: latitude and longitude with the inlined atan2, its table gathered in a loop of its
-    // own so that the arithmetic stays in SIMD registers (garbage, never used, on lanes that are
-    // not `ok`; nothing here can panic).
-    let mut klat = [0.0_f64; CHUNK];
-    let mut klon = [0.0_f64; CHUNK];
-    let mut tlat = [(0.0_f64, 0.0_f64); CHUNK];
-    let mut tlon = [(0.0_f64, 0.0_f64); CHUNK];
-    for i in 0..n {
-        let p = pin[i];
-        let (kt, kn) = (
-            atan2_index_round2(nzs[i], nxs[i]),
-            atan2_index_round2(p.y, p.x),
-        );
-        klat[i] = f64::from(kt as u8);
-        klon[i] = f64::from(kn as u8);
-        tlat[i] = ATAN_K64[kt];
-        tlon[i] = ATAN_K64[kn];
-    }
-    for i in 0..n {
-        let p = pin[i];
-        let lat_abs = atan2_rest::<FMA>(nzs[i], nxs[i], klat[i], tlat[i].0, tlat[i].1);
-        nxs[i] = if p.z < 0.0 { -lat_abs } else { lat_abs };
-        nzs[i] = atan2_rest::<FMA>(p.y, p.x, klon[i], tlon[i].0, tlon[i].1);
-    }
-    // Stage 4: store, or take the general function on the lanes that need it.
-    for i in 0..n {
-        pout[i] = if ok[i] {
-            Geodetic {
-                lat: nxs[i],
-                lon: nzs[i],
-                h: hs[i],
-            }
-        } else {
-            to_geodetic(ell, pin[i])
-        };
-    }
-}
-
-/// The previous release's staged kernel (Sofair on every lane), bit-for-bit [`to_geodetic_previous`];
-/// kept only for the benchmarks.
-///
-/// The scalar function is one long chain of dependent square roots and divisions per point. Here
-/// each stage runs over a chunk of points in its own short loop without early exits, so the
-/// independent chains of neighbouring points overlap in the pipeline and the loops can use packed
-/// `sqrtpd`/`divpd`. Lanes that are not on the main path (axis, equatorial plane, far, tiny,
-/// non-finite, or where Sofair's form or the polish cannot certify itself) are flagged and
-/// recomputed by [`to_geodetic`], so every output is exactly what the scalar call returns.
-pub(crate) fn to_geodetic_staged_previous(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geodetic]) {
-    for (pin, pout) in input.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
-        staged_chunk_previous(ell, pin, pout);
-    }
-}
-
-fn staged_chunk_previous(ell: &Ellipsoid, pin: &[Ecef], pout: &mut [Geodetic]) {
-    // `min(CHUNK)` lets the compiler drop every bounds check in the stage loops.
-    let n = pin.len().min(pout.len()).min(CHUNK);
-    let sc = &ell.s;
-    let mut rs = [0.0_f64; CHUNK];
-    let mut rl = [0.0_f64; CHUNK];
-    let mut zs = [0.0_f64; CHUNK];
-    let mut cs = [0.0_f64; CHUNK];
-    let mut ss = [0.0_f64; CHUNK];
-    let mut hs = [0.0_f64; CHUNK];
-    let mut ok = [false; CHUNK];
-    let sphere = ell.e2 == 0.0;
-    // Stage 1: meridian coordinates and the main-path test (the same tests, in the same order of
-    // evaluation, as `to_geodetic` and `meridian`).
-    for i in 0..n {
-        let p = pin[i];
-        let mxy = p.x.abs().max(p.y.abs());
-        let z = p.z.abs();
-        let r = (p.x * p.x + p.y * p.y).sqrt();
-        // `&` rather than `&&` and no branch around the low part (garbage, never used, on lanes
-        // that are not `good`): the loop stays branch-free.
-        let good = (mxy > 1e-140)
-            & (mxy < 1e140)
-            & (z > 0.0)
-            & (z < HUGE)
-            & (r.max(z) * sc.inv_unit <= FAR_IN_A)
-            & !sphere;
-        let r_lo = planar_radius_lo_unchecked(p.x, p.y, r);
-        rs[i] = r * sc.inv_unit;
-        rl[i] = r_lo * sc.inv_unit;
-        zs[i] = z * sc.inv_unit;
-        ok[i] = good;
-    }
-    // Stage 2: Sofair's closed form on every lane.
-    for i in 0..n {
-        let (c, s, good) = sofair_lane(ell, rs[i], zs[i]);
-        cs[i] = c;
-        ss[i] = s;
-        ok[i] &= good;
-    }
-    // Stage 3: the double-double polish, then the height (and the normal's direction, reused for
-    // the latitude).
-    for i in 0..n {
-        let (c, s, dn) = polish(ell, rs[i], rl[i], zs[i], cs[i], ss[i]);
-        let (nx, nz, h) = finish_height::<false>(ell, rs[i], rl[i], zs[i], c, s, dn);
-        cs[i] = nx;
-        ss[i] = nz;
-        hs[i] = h;
-        ok[i] &= dn.abs() < 1e-9;
-    }
-    // Stage 4: the two libm calls, then the lanes that need the general function.
-    for i in 0..n {
-        let p = pin[i];
-        if ok[i] {
-            let lat_abs = ss[i].atan2(cs[i]);
-            pout[i] = Geodetic {
-                lat: if p.z < 0.0 { -lat_abs } else { lat_abs },
-                lon: p.y.atan2(p.x),
-                h: hs[i],
-            };
-        } else {
-            pout[i] = to_geodetic_previous(ell, p);
         }
     }
 }

@@ -87,24 +87,20 @@ fn convert(input: &str, dir: Direction, ell: &Ellipsoid, degrees: bool) -> Resul
         (Direction::ToEcef, false) => (["lat", "lon", "h"], ["x", "y", "z"]),
         (Direction::ToEcef, true) => (["lat_deg", "lon_deg", "h"], ["x", "y", "z"]),
     };
-    let mut rows: Vec<[f64; 3]> = Vec::new();
-    let mut header = false;
-    for (idx, line) in input.lines().enumerate() {
-        let line_no = idx + 1;
-        if idx == 0 && is_header(line) {
-            header = true;
-            continue;
-        }
-        rows.push(parse_row(line, line_no, &in_names)?);
-    }
-    let mut text = String::with_capacity(rows.len() * 72);
+    let (rows, header) = read_rows(input, &in_names)?;
+    let mut text = csv::WriterBuilder::new()
+        .has_headers(false)
+        .from_writer(Vec::with_capacity(rows.len() * 72));
     if header {
-        text.push_str(&out_names.join(","));
-        text.push('\n');
+        text.write_record(out_names)
+            .context("writing the CSV header")?;
     }
     match dir {
         Direction::ToGeodetic => {
-            let pts: Vec<Ecef> = rows.iter().map(|&[x, y, z]| Ecef { x, y, z }).collect();
+            let pts: Vec<Ecef> = rows
+                .iter()
+                .map(|&([x, y, z], _)| Ecef { x, y, z })
+                .collect();
             let mut geo = vec![Geodetic::default(); pts.len()];
             to_geodetic_batch(ell, &pts, &mut geo).context("batch conversion")?;
             for g in &geo {
@@ -113,55 +109,91 @@ fn convert(input: &str, dir: Direction, ell: &Ellipsoid, degrees: bool) -> Resul
                 } else {
                     (g.lat, g.lon)
                 };
-                push_row(&mut text, [lat, lon, g.h]);
+                text.write_record([lat, lon, g.h].map(sig17))
+                    .context("writing CSV")?;
             }
         }
         Direction::ToEcef => {
-            let geo: Vec<Geodetic> = rows
+            let geo = rows
                 .iter()
-                .map(|&[lat, lon, h]| {
-                    if degrees {
-                        Geodetic {
-                            lat: lat.to_radians(),
-                            lon: lon.to_radians(),
-                            h,
-                        }
+                .map(|&([lat, lon, h], line_no)| {
+                    check_latitude(lat, degrees, line_no, &in_names)?;
+                    let (lat, lon) = if degrees {
+                        (lat.to_radians(), lon.to_radians())
                     } else {
-                        Geodetic { lat, lon, h }
-                    }
+                        (lat, lon)
+                    };
+                    Ok(Geodetic { lat, lon, h })
                 })
-                .collect();
+                .collect::<Result<Vec<Geodetic>>>()?;
             let mut pts = vec![Ecef::default(); geo.len()];
             to_ecef_batch(ell, &geo, &mut pts).context("batch conversion")?;
             for p in &pts {
-                push_row(&mut text, [p.x, p.y, p.z]);
+                text.write_record([p.x, p.y, p.z].map(sig17))
+                    .context("writing CSV")?;
             }
         }
     }
-    Ok(text)
+    let bytes = text.into_inner().context("writing CSV")?;
+    String::from_utf8(bytes).context("CSV output is not UTF-8")
+}
+
+/// One data row and the line it came from.
+type Row = ([f64; 3], usize);
+
+/// Reads the data rows (exactly three numbers each, with their line numbers) and whether the first
+/// record was a header.
+///
+/// The `csv` reader skips empty lines; here an empty line is an error like any malformed one, so
+/// that no line of the input is ever dropped silently.
+fn read_rows(input: &str, names: &[&str; 3]) -> Result<(Vec<Row>, bool)> {
+    if let Some(idx) = input.lines().position(str::is_empty) {
+        bail!(
+            "line {}: expected 3 comma-separated fields ({}), found 1: ``",
+            idx + 1,
+            names.join(",")
+        );
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(input.as_bytes());
+    let mut rows = Vec::new();
+    let mut header = false;
+    for (idx, record) in reader.records().enumerate() {
+        let record = record.context("reading CSV from stdin")?;
+        let line_no = record.position().map_or(idx + 1, |p| p.line() as usize);
+        if idx == 0 && is_header(&record) {
+            header = true;
+            continue;
+        }
+        rows.push((parse_row(&record, line_no, names)?, line_no));
+    }
+    Ok((rows, header))
 }
 
 /// A first line is a header when some field is not a number but starts with a letter (so that
 /// `1.0,abc,3` is still reported as a malformed data line, while `x,y,z` is a header).
-fn is_header(line: &str) -> bool {
-    line.split(',').any(|f| {
+fn is_header(record: &csv::StringRecord) -> bool {
+    record.iter().any(|f| {
         let f = f.trim();
         f.parse::<f64>().is_err() && f.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
-    }) && line.split(',').all(|f| f.trim().parse::<f64>().is_err())
+    }) && record.iter().all(|f| f.trim().parse::<f64>().is_err())
 }
 
-/// One data line: exactly three numbers.
-fn parse_row(line: &str, line_no: usize, names: &[&str; 3]) -> Result<[f64; 3]> {
-    let fields: Vec<&str> = line.split(',').collect();
-    if fields.len() != 3 {
+/// One data record: exactly three numbers.
+fn parse_row(record: &csv::StringRecord, line_no: usize, names: &[&str; 3]) -> Result<[f64; 3]> {
+    if record.len() != 3 {
+        let line: Vec<&str> = record.iter().collect();
         bail!(
-            "line {line_no}: expected 3 comma-separated fields ({}), found {}: `{line}`",
+            "line {line_no}: expected 3 comma-separated fields ({}), found {}: `{}`",
             names.join(","),
-            fields.len()
+            record.len(),
+            line.join(",")
         );
     }
     let mut row = [0.0; 3];
-    for (k, (f, name)) in fields.iter().zip(names).enumerate() {
+    for (k, (f, name)) in record.iter().zip(names).enumerate() {
         let f = f.trim();
         row[k] = f.parse().map_err(|_| {
             anyhow::anyhow!(
@@ -173,10 +205,21 @@ fn parse_row(line: &str, line_no: usize, names: &[&str; 3]) -> Result<[f64; 3]> 
     Ok(row)
 }
 
-/// Appends three numbers with 17 significant digits (round-trips every double).
-fn push_row(text: &mut String, v: [f64; 3]) {
-    use std::fmt::Write as _;
-    let _ = writeln!(text, "{},{},{}", sig17(v[0]), sig17(v[1]), sig17(v[2]));
+/// Latitudes beyond the poles are an input error (`to_ecef` would silently continue the meridian
+/// over the pole); NaN passes through as NaN.
+fn check_latitude(lat: f64, degrees: bool, line_no: usize, names: &[&str; 3]) -> Result<()> {
+    let (limit, unit) = if degrees {
+        (90.0, "degrees")
+    } else {
+        (std::f64::consts::FRAC_PI_2, "radians")
+    };
+    if lat.abs() > limit {
+        bail!(
+            "line {line_no}, field 1 (`{}`): {lat} is outside [-{limit}, {limit}] {unit}",
+            names[0]
+        );
+    }
+    Ok(())
 }
 
 /// 17 significant digits in scientific notation (`NaN`, `inf`, `-inf` as Rust prints them).

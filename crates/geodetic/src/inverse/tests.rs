@@ -1,10 +1,30 @@
 //! Unit tests of the inverse's internals: identities between its independent paths.
 
 use super::*;
-use crate::baselines::sofair_printed;
 
 /// The printed formula's own error off the equator and the axis (accuracy table: up to 2e-9 rad).
 const TOL_PRINTED: f64 = 3e-9;
+
+/// Sofair (2000), the revised algorithm exactly as printed (the cancelling radicand, the `arcsin`
+/// closing), for a meridian point with `r, z > 0` in metres and `q > 0`: the latitude.
+#[allow(non_snake_case)] // mirrors the paper's P, Q, N_e
+fn sofair_printed_lat(ell: &Ellipsoid, r0: f64, z0: f64) -> f64 {
+    let (a, b, e2, eps2) = (ell.a, ell.b, ell.e2, ell.ep2);
+    let pp = z0 / eps2;
+    let s = r0 * r0 / (e2 * eps2);
+    let q = pp * pp - b * b + s;
+    assert!(q > 0.0, "({r0}, {z0}) is in the core");
+    let u = pp / q.sqrt();
+    let v = b * b * u * u / q;
+    let P = 27.0 * v * s / q;
+    let Q = ((P + 1.0).sqrt() + P.sqrt()).powf(2.0 / 3.0);
+    let t = (1.0 + Q + 1.0 / Q) / 6.0;
+    let c = (u * u - 1.0 + 2.0 * t).sqrt();
+    let w = (c - u) / 2.0;
+    let z = q.sqrt() * (w + ((t * t + v).sqrt() - u * w - t / 2.0 - 0.25).sqrt());
+    let Ne = a * (1.0 + eps2 * z * z / (b * b)).sqrt();
+    ((eps2 + 1.0) * (z / Ne)).asin()
+}
 
 /// Sofair's closed form, rewritten, agrees with the paper's printed formula wherever the printed
 /// one is usable (away from the equator and the axis), to the printed formula's accuracy.
@@ -20,11 +40,10 @@ fn rewritten_radicand_matches_the_printed_formula_off_the_equator() {
     ] {
         let (c, s) = sofair_foot(&ell, r * ell.s.inv_unit, z * ell.s.inv_unit).expect("q > 0");
         let lat = (ell.s.a * s).atan2(ell.s.b * c);
-        let printed = sofair_printed(&ell, Ecef { x: r, y: 0.0, z });
+        let printed = sofair_printed_lat(&ell, r, z);
         assert!(
-            (lat - printed.lat).abs() < TOL_PRINTED,
-            "({r}, {z}): {lat} vs printed {}",
-            printed.lat
+            (lat - printed).abs() < TOL_PRINTED,
+            "({r}, {z}): {lat} vs printed {printed}"
         );
     }
 }

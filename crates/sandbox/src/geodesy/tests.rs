@@ -112,3 +112,36 @@ fn nan_passes_through_as_nan() {
     let out = to_geo("NaN,0,0\n");
     assert_eq!(out, "NaN,NaN,NaN\n");
 }
+
+#[test]
+fn to_ecef_rejects_latitudes_beyond_the_poles() {
+    let e = |s: &str, degrees: bool| {
+        format!(
+            "{:#}",
+            convert(s, Direction::ToEcef, &Ellipsoid::WGS84, degrees).expect_err("bad latitude")
+        )
+    };
+    assert_eq!(
+        e("lat_deg,lon_deg,h\n45,0,0\n90.5,10,0\n", true),
+        "line 3, field 1 (`lat_deg`): 90.5 is outside [-90, 90] degrees"
+    );
+    assert_eq!(
+        e("-1.5707963267948968,0,0\n", false),
+        "line 1, field 1 (`lat`): -1.5707963267948968 is outside [-1.5707963267948966, 1.5707963267948966] radians"
+    );
+    // The poles themselves are valid, in either unit.
+    for (s, degrees) in [
+        ("90,0,0\n-90,0,0\n", true),
+        ("1.5707963267948966,0,0\n", false),
+    ] {
+        convert(s, Direction::ToEcef, &Ellipsoid::WGS84, degrees).expect("a pole is valid");
+    }
+}
+
+#[test]
+fn quoted_fields_and_crlf_are_read_as_csv() {
+    assert_eq!(
+        to_geo("\"x\",\"y\",\"z\"\r\n\"6378137\",0,0\r\n"),
+        "lat,lon,h\n0.0000000000000000e0,0.0000000000000000e0,0.0000000000000000e0\n"
+    );
+}

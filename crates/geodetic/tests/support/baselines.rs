@@ -1,9 +1,7 @@
-//! Published ECEF-to-geodetic methods, each exactly as its source gives it (no extra guards), kept
-//! so that the README can put accuracy and speed side by side and the benchmarks time them in the
-//! same run as [`crate::to_geodetic`].
-//!
-//! None of these is meant for use: they fail (NaN, or errors of metres) in some of the regions the
-//! main function handles, and that failure is what the accuracy table shows.
+//! Published ECEF-to-geodetic methods, each exactly as its source gives it (no extra guards), for
+//! the accuracy table (`benches/accuracy_table.rs`) and the speed bench (`benches/geodetic.rs`).
+//! Not part of the library: they fail (NaN, or errors of metres) in some of the regions
+//! `geodetic::to_geodetic` handles, and that failure is what the accuracy table shows.
 //!
 //! | function | source |
 //! |---|---|
@@ -13,21 +11,25 @@
 //! | [`fukushima_2006`] | Fukushima (2006), J. Geodesy 79, one Halley step, division-free form |
 //! | [`sofair_printed`] | Sofair (2000), J. Guidance 23(2), the revised algorithm as printed |
 //!
-//! All return latitude and longitude in radians and height in metres, like [`crate::to_geodetic`].
+//! All return latitude and longitude in radians and height in metres, like `geodetic::to_geodetic`.
 
-use crate::{Ecef, Ellipsoid, Geodetic};
+#![allow(dead_code)]
+// `!(q > 0.0)` is the printed test, true for NaN too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use geodetic::{Ecef, Ellipsoid, Geodetic};
 
 /// Height from the latitude, the usual closing formula `r cos + z sin - a sqrt(1 - e^2 sin^2)`.
 #[inline]
 fn height_from_lat(ell: &Ellipsoid, r: f64, z: f64, lat: f64) -> f64 {
     let (s, c) = lat.sin_cos();
-    r * c + z * s - ell.a * (1.0 - ell.e2 * s * s).sqrt()
+    r * c + z * s - ell.a() * (1.0 - ell.e2() * s * s).sqrt()
 }
 
 /// Bowring (1976) with `iterations` evaluations of his latitude formula.
 #[inline]
 fn bowring(ell: &Ellipsoid, p: Ecef, iterations: u32) -> Geodetic {
-    let (a, b, e2, ep2) = (ell.a, ell.b, ell.e2, ell.ep2);
+    let (a, b, e2, ep2) = (ell.a(), ell.b(), ell.e2(), ell.ep2());
     let r = (p.x * p.x + p.y * p.y).sqrt();
     // Parametric latitude first guess: tan(beta) = a z / (b r).
     let mut beta = (a * p.z).atan2(b * r);
@@ -61,7 +63,7 @@ pub fn bowring_2(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 /// Heikkinen (1982), closed form.
 #[must_use]
 pub fn heikkinen(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    let (a, b, e2, ep2) = (ell.a, ell.b, ell.e2, ell.ep2);
+    let (a, b, e2, ep2) = (ell.a(), ell.b(), ell.e2(), ell.ep2());
     let (x, y, z) = (p.x, p.y, p.z);
     let r2 = x * x + y * y;
     let r = r2.sqrt();
@@ -90,7 +92,7 @@ pub fn heikkinen(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 /// Vermeille (2002), closed form.
 #[must_use]
 pub fn vermeille(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    let (a, e2) = (ell.a, ell.e2);
+    let (a, e2) = (ell.a(), ell.e2());
     let e4 = e2 * e2;
     let (x, y, z) = (p.x, p.y, p.z);
     let pp = (x * x + y * y) / (a * a);
@@ -116,13 +118,13 @@ pub fn vermeille(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 /// with the usual height formula.
 #[must_use]
 pub fn fukushima_2006(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    let ec = ell.b / ell.a; // sqrt(1 - e^2)
-    let e2 = ell.e2;
+    let ec = ell.b() / ell.a(); // sqrt(1 - e^2)
+    let e2 = ell.e2();
     let r = (p.x * p.x + p.y * p.y).sqrt();
     let z = p.z.abs();
     // Normalised: P = r/a, Z = ec |z|/a; start S0 = Z, C0 = ec P (T0 = z/r).
-    let pp = r / ell.a;
-    let zz = ec * z / ell.a;
+    let pp = r / ell.a();
+    let zz = ec * z / ell.a();
     let s0 = zz;
     let c0 = ec * pp;
     let a0 = (s0 * s0 + c0 * c0).sqrt();
@@ -145,7 +147,7 @@ pub fn fukushima_2006(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 #[must_use]
 #[allow(non_snake_case)] // mirrors the paper's P, Q, N_e
 pub fn sofair_printed(ell: &Ellipsoid, p: Ecef) -> Geodetic {
-    let (a, b, e2, eps2) = (ell.a, ell.b, ell.e2, ell.ep2);
+    let (a, b, e2, eps2) = (ell.a(), ell.b(), ell.e2(), ell.ep2());
     let (x0, y0, z0) = (p.x, p.y, p.z);
     let r0 = (x0 * x0 + y0 * y0).sqrt();
     let pp = z0.abs() / eps2;

@@ -1,10 +1,13 @@
-//! Prints the per-region accuracy of `to_geodetic` and of every baseline against the exact WGS84
-//! vectors, as the markdown table in the README: `cargo run --release -p geodetic --example accuracy_table`.
+//! Prints the per-region accuracy of `to_geodetic` and of the published methods against the exact
+//! WGS84 vectors, as the markdown table of `docs/benchmarks-geodesy.md`:
+//! `cargo bench -p geodetic --bench accuracy_table`.
 
+#[path = "../tests/support/baselines.rs"]
+mod baselines;
 #[path = "../tests/support/mod.rs"]
 mod support;
 
-use geodetic::baselines::{self, Method};
+use baselines::Method;
 use geodetic::{to_geodetic, Ecef, Ellipsoid};
 use std::collections::BTreeMap;
 
@@ -32,10 +35,7 @@ fn fmt(w: &Worst) -> String {
 fn main() {
     let ell = Ellipsoid::WGS84;
     let points = support::points();
-    let mut methods: Vec<(&str, Method)> = vec![
-        ("this crate", to_geodetic),
-        ("previous release", geodetic::to_geodetic_previous),
-    ];
+    let mut methods: Vec<(&str, Method)> = vec![("this crate", to_geodetic)];
     methods.extend(baselines::ALL.iter().copied());
     let mut regions: Vec<String> = Vec::new();
     for p in &points {
@@ -89,9 +89,9 @@ fn main() {
         }
         println!();
     }
-    // Worst latitude error of the first two columns outside the focal-disk edge (which is held to
-    // its condition number instead), in full digits.
-    for (mi, (name, _)) in methods.iter().enumerate().take(2) {
+    // Worst latitude error of this crate outside the focal-disk edge (which is held to its
+    // condition number instead), in full digits.
+    for (mi, (name, _)) in methods.iter().enumerate().take(1) {
         let worst = regions
             .iter()
             .filter(|r| r.as_str() != "focal_edge")
