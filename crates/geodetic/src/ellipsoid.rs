@@ -75,7 +75,18 @@ pub(crate) struct Scaled {
     pub inv_a: f64,
     /// unit/b.
     pub inv_b: f64,
+    /// Whether the fast lane may run on this ellipsoid: not a sphere, and `a e^2/unit` large enough
+    /// (> 1e-140) that none of its error-free products reaches the subnormal range, where fused
+    /// and Dekker products would differ (a near-sphere with 1/f above about 1e140 takes the
+    /// general path instead).
+    pub fast_lane: bool,
 }
+
+/// 2^990: above it, Dekker's split of a double (multiplication by 2^27 + 1) is near overflow.
+const POW2_990: f64 = f64::from_bits((1023 + 990) << 52);
+
+/// 2^200 (exact).
+const POW2_200: f64 = f64::from_bits((1023 + 200) << 52);
 
 impl Ellipsoid {
     /// WGS84: a = 6378137 m, 1/f = 298.257223563 (NIMA TR8350.2, table 3.1). The decimal 1/f is
@@ -92,7 +103,14 @@ impl Ellipsoid {
     const fn from_a_inv_f_const(a: f64, inv_f: f64, inv_f_lo: f64) -> Ellipsoid {
         // f = 1/inv_f as a double-double, then b = a - a f, all error-free to about 2^-104.
         let f = 1.0 / inv_f;
-        let (p, e) = two_prod(f, inv_f);
+        // Dekker's split of inv_f overflows above 2^996 (1/f from about 1.34e300 on, a sphere to
+        // within rounding but for points within the focal disk): then both factors are scaled
+        // by powers of two, which leaves the product and its error term unchanged.
+        let (p, e) = if inv_f > POW2_990 {
+            two_prod(f * POW2_200, inv_f * (1.0 / POW2_200))
+        } else {
+            two_prod(f, inv_f)
+        };
         let f_lo = ((1.0 - p) - e) / inv_f - inv_f_lo * f * f;
         let (af, af_e) = two_prod(a, f);
         let af_lo = af_e + a * f_lo;
@@ -140,6 +158,7 @@ impl Ellipsoid {
             k2: k * k,
             inv_a: 1.0 / sa,
             inv_b: 1.0 / sb,
+            fast_lane: e2 != 0.0 && ae2 * inv_unit > 1e-140,
         };
         Ellipsoid {
             a,

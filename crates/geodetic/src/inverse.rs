@@ -284,9 +284,11 @@ pub(crate) fn meridian<const FMA: bool>(ell: &Ellipsoid, r: f64, r_lo: f64, z: f
     if z == 0.0 {
         return equatorial_plane(ell, rs, rs_lo);
     }
-    let (nx, nz, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
-    if ok {
-        return (atan2_acc::<FMA>(nz, nx), h);
+    if sc.fast_lane {
+        let (nx, nz, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
+        if ok {
+            return (atan2_acc::<FMA>(nz, nx), h);
+        }
     }
     meridian_general(ell, rs, rs_lo, zs)
 }
@@ -472,6 +474,11 @@ fn finish_height<const FMA: bool>(
 /// Exact answer on the equatorial plane (`z = 0`, `r > 0`), `rs + rs_lo` in scaled units.
 fn equatorial_plane(ell: &Ellipsoid, rs: f64, rs_lo: f64) -> (f64, f64) {
     let sc = &ell.s;
+    if rs >= 2.0 * sc.ae2 {
+        // Well outside the focal disk: the foot is (a, 0). Also keeps `rs/ae2` below, which
+        // overflows Dekker's split on a near-sphere, out of this case.
+        return (0.0, ((rs - sc.a) + rs_lo) * sc.unit);
+    }
     // cos(beta) = r/(a e^2) in double-double: near the focal-disk edge 1 - cos(beta) cancels.
     let c = rs / sc.ae2;
     let (p, e) = two_prod(c, sc.ae2);
@@ -510,7 +517,8 @@ fn sofair_lane(ell: &Ellipsoid, rs: f64, zs: f64) -> (f64, f64, bool) {
     let s_ = rs * rs * sc.inv_e2ep2;
     let q_raw = p * p - sc.b2 + s_;
     // Below this, q is within a few roundings of zero and u = p/sqrt(q) carries no digits.
-    let q_ok = q_raw > 1e-6 * sc.b2;
+    // Not finite: e^2 e'^2 underflowed (a near-sphere, 1/f above about 1e154); the core solver decides.
+    let q_ok = q_raw > 1e-6 * sc.b2 && q_raw.is_finite();
     let q = if q_ok { q_raw } else { sc.b2 };
     let sqrt_q = q.sqrt();
     let inv_sqrt_q = 1.0 / sqrt_q;
@@ -759,7 +767,7 @@ fn staged_chunk<const FMA: bool>(
         tlon_hi,
         tlon_lo,
     } = w;
-    let sphere = ell.e2 == 0.0;
+    let fast = sc.fast_lane;
     // Stage 1: meridian coordinates and the range test (the same tests as `to_geodetic` and
     // `meridian`), the fast lane (Bowring start, certified double-double Newton step, height),
     // and the table indices of both atan2 (in SIMD registers: no table access here).
@@ -775,7 +783,7 @@ fn staged_chunk<const FMA: bool>(
             & (z > 0.0)
             & (z < HUGE)
             & (r.max(z) * sc.inv_unit <= FAR_IN_A)
-            & !sphere
+            & fast
             & fused_ok(p.x, p.y);
         let r_lo = planar_radius_lo_unchecked_x::<FMA>(p.x, p.y, r);
         let (nx, nz, h, cert) =

@@ -220,3 +220,92 @@ fn bad_ellipsoids_are_rejected_with_the_field_named() {
         assert_eq!(got.map_err(|e| e.to_string()), Err(msg.to_string()));
     }
 }
+
+/// Near-spherical ellipsoids (inverse flattening up to `f64::MAX`) give finite answers that agree
+/// with the sphere's to within the flattening: from about 1/f = 1.3e154 on, e^2 e'^2 underflows,
+/// and from about 1.34e300 on this used to give NaN.
+#[test]
+fn near_spherical_ellipsoids_give_finite_answers_close_to_the_sphere() {
+    let a = 6_378_137.0;
+    let sphere = Ellipsoid::from_axes(a, a).expect("sphere");
+    let mut inv_f: f64 = 1e3;
+    while inv_f.is_finite() {
+        let ell = Ellipsoid::from_a_inv_f(a, inv_f).expect("valid near-sphere");
+        let f = 1.0 / inv_f;
+        for (x, y, z) in [
+            (a, 0.0, 0.0),
+            (4e6, 3e6, 4.2e6),
+            (1.0, 2.0, 3.0),
+            (1e-3, 0.0, 1e-3),
+            (7e6, -1e5, -3e6),
+            (0.0, 0.0, 6e6),
+            (2e6, 0.0, 0.0),
+            (1e-200, 0.0, 1e-200),
+        ] {
+            let p = Ecef { x, y, z };
+            let (g, s) = (to_geodetic(&ell, p), to_geodetic(&sphere, p));
+            let d = x.hypot(y).hypot(z);
+            let scale = d.max(a);
+            // The normals of the ellipsoid pass within its focal disk (radius a e^2, about 2 a f) of
+            // the centre, so the latitude differs from the sphere's (the direction) by at most
+            // about a e^2/d at distance d, and by 2 f near the surface, plus two roundings.
+            let outside_focal = d > 1e3 * a * f;
+            let tol_lat = 4.0 * a * f / d + 4.0 * f + 5e-16;
+            assert!(
+                g.lat.is_finite() && g.lon.is_finite() && g.h.is_finite(),
+                "1/f = {inv_f:e}, {p:?}: {g:?}"
+            );
+            if outside_focal {
+                assert!(
+                    (g.lat - s.lat).abs() <= tol_lat,
+                    "1/f = {inv_f:e}, {p:?}: lat {} vs sphere {}",
+                    g.lat,
+                    s.lat
+                );
+            }
+            assert!(
+                (g.h - s.h).abs() <= 2.0 * a * f + 4.0 * f64::EPSILON * scale,
+                "1/f = {inv_f:e}, {p:?}: h {} vs sphere {}",
+                g.h,
+                s.h
+            );
+            assert_eq!(g.lon, s.lon);
+        }
+        inv_f *= 7.3;
+    }
+    let max = Ellipsoid::from_a_inv_f(a, f64::MAX).expect("1/f = f64::MAX");
+    let g = to_geodetic(
+        &max,
+        Ecef {
+            x: 4e6,
+            y: 3e6,
+            z: 4.2e6,
+        },
+    );
+    assert!(g.lat.is_finite() && g.h.is_finite(), "{g:?}");
+}
+
+/// `to_ecef` takes any latitude: one beyond +-pi/2 continues the meridian over the pole, the
+/// documented behaviour (the CLI rejects such latitudes instead).
+#[test]
+fn to_ecef_beyond_the_pole_continues_over_it() {
+    let over = to_ecef(
+        &WGS84,
+        Geodetic {
+            lat: FRAC_PI_2 + 0.1,
+            lon: 0.3,
+            h: 50.0,
+        },
+    );
+    let mirror = to_ecef(
+        &WGS84,
+        Geodetic {
+            lat: FRAC_PI_2 - 0.1,
+            lon: 0.3 - std::f64::consts::PI,
+            h: 50.0,
+        },
+    );
+    for (u, v) in [(over.x, mirror.x), (over.y, mirror.y), (over.z, mirror.z)] {
+        assert!((u - v).abs() < 1e-8, "{over:?} vs {mirror:?}");
+    }
+}

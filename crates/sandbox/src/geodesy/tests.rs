@@ -145,3 +145,20 @@ fn quoted_fields_and_crlf_are_read_as_csv() {
         "lat,lon,h\n0.0000000000000000e0,0.0000000000000000e0,0.0000000000000000e0\n"
     );
 }
+
+#[test]
+fn near_spherical_ellipsoid_gives_numbers_not_nan() {
+    let ell = parse_ellipsoid("6378137,1e301").expect("valid near-sphere");
+    let out = convert(
+        "4000000,3000000,4200000\n6378137,0,0\n",
+        Direction::ToGeodetic,
+        &ell,
+        false,
+    )
+    .expect("valid input");
+    assert!(!out.contains("NaN"), "{out}");
+    assert_eq!(
+        out.lines().nth(1),
+        Some("0.0000000000000000e0,0.0000000000000000e0,0.0000000000000000e0")
+    );
+}
