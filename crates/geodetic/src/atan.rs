@@ -16,9 +16,17 @@ use crate::dd::{fast_two_sum, two_prod_x, two_sum};
 /// `atan2(+-0, x<0) = +-pi`). Outside that domain the result is unspecified (not a panic).
 #[inline(always)]
 pub(crate) fn atan2_acc<const FMA: bool>(y: f64, x: f64) -> f64 {
+    atan2_acc_corr::<FMA>(y, x, 0.0)
+}
+
+/// [`atan2_acc`] of `(y + y_lo, x + x_lo)`: `corr` is `(x y_lo - y x_lo)/(x^2 + y^2)`, the first-order
+/// change of the angle, added to the result's low part before its single rounding (the second
+/// order is below `(|x_lo| + |y_lo|)^2/(x^2 + y^2)`, about 2^-106 relative for double-double inputs).
+#[inline(always)]
+pub(crate) fn atan2_acc_corr<const FMA: bool>(y: f64, x: f64, corr: f64) -> f64 {
     let kf = atan2_index_f64(y, x);
     let k = table_slot(kf);
-    atan2_rest::<FMA>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k])
+    atan2_rest::<FMA>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], corr)
 }
 
 /// The table index of [`atan2_acc`] (the nearest `k/64` to `min(|x|, |y|)/max(|x|, |y|)`) as an
@@ -64,9 +72,16 @@ pub(crate) const ATAN_K64_LO: [f64; 65] = {
     t
 };
 
-/// [`atan2_acc`] given `k = atan2_index_f64(y, x)` and the table entry `ATAN_K64[k]`.
+/// [`atan2_acc_corr`] given `k = atan2_index_f64(y, x)` and the table entry `ATAN_K64[k]`.
 #[inline(always)]
-pub(crate) fn atan2_rest<const FMA: bool>(y: f64, x: f64, k: f64, a_hi: f64, a_lo: f64) -> f64 {
+pub(crate) fn atan2_rest<const FMA: bool>(
+    y: f64,
+    x: f64,
+    k: f64,
+    a_hi: f64,
+    a_lo: f64,
+    corr: f64,
+) -> f64 {
     let ax = x.abs();
     let ay = y.abs();
     let swap = ay > ax;
@@ -108,7 +123,9 @@ pub(crate) fn atan2_rest<const FMA: bool>(y: f64, x: f64, k: f64, a_hi: f64, a_l
     let sigma = if swap == neg_x { 1.0 } else { -1.0 };
     let (s1, e1) = two_sum(c_hi, sigma * a_hi);
     let (s2, e2) = two_sum(s1, sigma * u);
-    let alpha = s2 + ((e2 + e1) + (c_lo + sigma * theta_lo));
+    // `corr` is the change of atan2(y, x) itself; alpha is atan2(|y|, x), flipped below.
+    let corr_alpha = if y.is_sign_negative() { -corr } else { corr };
+    let alpha = s2 + (((e2 + e1) + (c_lo + sigma * theta_lo)) + corr_alpha);
     alpha.copysign(y)
 }
 

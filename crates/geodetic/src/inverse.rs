@@ -57,7 +57,9 @@
 //!   latitude and longitude of the direction in which the point went to infinity: each infinite
 //!   coordinate counts as +-1 and each finite one as 0.
 
-use crate::atan::{atan2_acc, atan2_index_f64, atan2_rest, table_slot, ATAN_K64_HI, ATAN_K64_LO};
+use crate::atan::{
+    atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_rest, table_slot, ATAN_K64_HI, ATAN_K64_LO,
+};
 use crate::dd::{cbrt_ge1, two_prod, two_prod_x, two_sum};
 use crate::{Ecef, Ellipsoid, Geodetic};
 use multiversion::multiversion;
@@ -156,6 +158,7 @@ fn to_geodetic_impl<const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
         // r itself could overflow: go straight to the far path on the scaled point.
         let (xs, ys, zs) = (x * FAR_SCALE_DOWN, y * FAR_SCALE_DOWN, z * FAR_SCALE_DOWN);
         let (lat_abs, h) = far_scaled(ell, xs.hypot(ys), zs.abs(), FAR_SCALE_DOWN);
+        let lat_abs = far_latitude(ell, x, y, z).unwrap_or(lat_abs);
         let lat = if z < 0.0 { -lat_abs } else { lat_abs };
         return Geodetic { lat, lon, h };
     }
@@ -166,6 +169,12 @@ fn to_geodetic_impl<const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
         planar_radius_lo(x, y, r)
     };
     let (lat_abs, h) = meridian::<FMA>(ell, r, r_lo, z.abs());
+    // Far points (the test of `meridian`, off the axis): the correctly rounded direction latitude.
+    let lat_abs = if r != 0.0 && r.max(z.abs()) * ell.s.inv_unit > FAR_IN_A {
+        far_latitude(ell, x, y, z).unwrap_or(lat_abs)
+    } else {
+        lat_abs
+    };
     // z = -0 counts as +0: the focal-disk and centre conventions return the positive latitude.
     let lat = if z < 0.0 { -lat_abs } else { lat_abs };
     Geodetic { lat, lon, h }
@@ -284,10 +293,13 @@ pub(crate) fn meridian<const FMA: bool>(ell: &Ellipsoid, r: f64, r_lo: f64, z: f
     if z == 0.0 {
         return equatorial_plane(ell, rs, rs_lo);
     }
+    if zs < 1e-200 && zs < 1e-30 * rs && rs >= 2.0 * sc.ae2 {
+        return near_equatorial_plane(ell, rs, rs_lo, zs);
+    }
     if sc.fast_lane {
-        let (nx, nz, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
+        let (nx, nz, corr, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
         if ok {
-            return (atan2_acc::<FMA>(nz, nx), h);
+            return (atan2_acc_corr::<FMA>(nz, nx, corr), h);
         }
     }
     meridian_general(ell, rs, rs_lo, zs)
@@ -302,24 +314,53 @@ fn meridian_general(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64) -> (f64, f64)
         Some(cs) => cs,
         None => core_foot(ell, rs, zs),
     };
-    let (c, s, dn) = polish(ell, rs, rs_lo, zs, c, s);
+    let pol = polish(ell, rs, rs_lo, zs, c, s);
     // Safety net: the first-order norm corrections in `polish` and `finish` need a pair within
     // 1e-9 of the unit circle; should the closed form ever miss that, the core solver decides.
-    let (c, s, dn) = if dn.abs() < 1e-9 {
-        (c, s, dn)
+    let pol = if pol.dn.abs() < 1e-9 {
+        pol
     } else {
         let (c, s) = core_foot(ell, rs, zs);
         polish(ell, rs, rs_lo, zs, c, s)
     };
-    finish(ell, rs, rs_lo, zs, c, s, dn)
+    finish(ell, rs, rs_lo, zs, pol)
+}
+
+/// A reduced-latitude pair `(c + c_lo, s + s_lo)` of the foot, `c^2 + s^2 = 1 + dn` (to about
+/// 2^-104; the pair need not be a unit vector: every use is homogeneous or corrects by `dn`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Pair {
+    pub c: f64,
+    pub c_lo: f64,
+    pub s: f64,
+    pub s_lo: f64,
+    pub dn: f64,
+}
+
+/// The pair `(c, s)` turned by the Newton step `d` from the residual `g` and the derivatives
+/// `gp`, `gpp` at it, to second order: the root lies at `beta - d - gpp d^2/(2 gp) + O(d^3)`.
+/// The turned pair is kept as double-doubles (the products `s delta`, `c delta` are rounded, an
+/// error below `2^-53 |delta|`), and its norm defect is `(1 + dn)(1 + delta^2) - 1`.
+#[inline(always)]
+fn newton_turn(c: f64, s: f64, dn: f64, d: f64, gp: f64, gpp: f64) -> Pair {
+    let delta = d + 0.5 * gpp * (d * d) / gp;
+    let (c1, c1_lo) = two_sum(c, s * delta);
+    let (s1, s1_lo) = two_sum(s, -(c * delta));
+    Pair {
+        c: c1,
+        c_lo: c1_lo,
+        s: s1,
+        s_lo: s1_lo,
+        dn: dn + delta * delta,
+    }
 }
 
 /// A last Newton step on (1) with the residual evaluated in double-double (error-free products and
 /// sums), so the root is found to the rounding of beta itself rather than to the rounding of the
-/// terms of g, which in the core are 30 times larger than g'. Returns the new pair and its
-/// `c^2 + s^2 - 1`; keeps `(c, s)` if the step is not usable (g' = 0 at the focal-disk edge).
+/// terms of g, which in the core are 30 times larger than g'. Returns the turned pair (see
+/// [`newton_turn`]); keeps `(c, s)` if the step is not usable (g' = 0 at the focal-disk edge).
 #[inline]
-fn polish(ell: &Ellipsoid, rh: f64, rl: f64, z: f64, c: f64, s: f64) -> (f64, f64, f64) {
+fn polish(ell: &Ellipsoid, rh: f64, rl: f64, z: f64, c: f64, s: f64) -> Pair {
     let sc = &ell.s;
     let (p1, e1) = two_prod(rh, s);
     let e1 = e1 + rl * s;
@@ -339,14 +380,24 @@ fn polish(ell: &Ellipsoid, rh: f64, rl: f64, z: f64, c: f64, s: f64) -> (f64, f6
     let (t2, t2e) = two_sum(t1, -p3);
     let g = t2 + (((t2e + t1e) + e1) - e2 - e3);
     let gp = rh * c + kz * s - sc.ae2 * (c - s) * (c + s);
+    let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
     let d = g / gp;
-    // The rotation by -d scales the norm^2 by 1 + d^2 only; nothing downstream needs a unit vector.
-    let c1 = c + s * d;
-    let s1 = s - c * d;
-    if c1 >= 0.0 && s1 >= 0.0 && c1.is_finite() && s1.is_finite() && d.abs() < 1e-3 {
-        (c1, s1, dn + d * d)
+    let turned = newton_turn(c, s, dn, d, gp, gpp);
+    if turned.c >= 0.0
+        && turned.s >= 0.0
+        && turned.c.is_finite()
+        && turned.s.is_finite()
+        && d.abs() < 1e-3
+    {
+        turned
     } else {
-        (c, s, dn)
+        Pair {
+            c,
+            c_lo: 0.0,
+            s,
+            s_lo: 0.0,
+            dn,
+        }
     }
 }
 
@@ -369,7 +420,7 @@ fn fast_lane<const FMA: bool>(
     rs: f64,
     rs_lo: f64,
     zs: f64,
-) -> (f64, f64, f64, bool) {
+) -> (f64, f64, f64, f64, bool) {
     let sc = &ell.s;
     // Bowring's start: tan(beta0) = z/(k r), as a unit pair.
     let u0 = sc.k * rs;
@@ -381,19 +432,20 @@ fn fast_lane<const FMA: bool>(
     let v1 = sc.k * num;
     let inv1 = 1.0 / (den * den + v1 * v1).sqrt();
     let (c, s) = (den * inv1, v1 * inv1);
-    let (c, s, dn, cert) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
-    let (nx, nz, h) = finish_height::<FMA>(ell, rs, rs_lo, zs, c, s, dn);
-    let ok = cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (dn.abs() < 1e-9) & h.is_finite();
-    (nx, nz, h, ok)
+    let (pair, cert) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
+    let (nx, nz, corr, h) = finish_dd::<FMA>(ell, rs, rs_lo, zs, pair);
+    let ok = cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (pair.dn.abs() < 1e-9) & h.is_finite();
+    (nx, nz, corr, h, ok)
 }
 
 /// [`polish`] with an a-posteriori certificate instead of the fallback. With `d` the Newton step
 /// from beta0, `M = r + k z + 4 a e^2` bounds |g''| and |g'''| everywhere; if `4 |d| M <= |g'|`,
 /// then |g'| >= |g'(beta0)|/2 on `[beta0 - 2|d|, beta0 + 2|d|]`, the root lies there, and the
-/// step leaves at most `2 (|g''(beta0)| + 2 |d| M) d^2 / |g'(beta0)|` (Newton's remainder). The
-/// certificate asks that bound to be below [`NEWTON_TOL`], `|d| <= 1e-6` (so the rotation by
-/// atan(d) instead of d errs by d^3/3 < 4e-19) and the result to stay strictly in the first
-/// quadrant (the unique root in (0, pi/2), not one of the other normals).
+/// first-order step leaves at most `2 (|g''(beta0)| + 2 |d| M) d^2 / |g'(beta0)|` (Newton's
+/// remainder; the second-order turn of [`newton_turn`] leaves less). The certificate asks that
+/// bound to be below [`NEWTON_TOL`], `|d| <= 1e-6` (so the rotation by atan(d) instead of d errs by
+/// d^3/3 < 4e-19) and the result to stay strictly in the first quadrant (the unique root in
+/// (0, pi/2), not one of the other normals).
 #[inline(always)]
 fn polish_cert<const FMA: bool>(
     ell: &Ellipsoid,
@@ -402,7 +454,7 @@ fn polish_cert<const FMA: bool>(
     z: f64,
     c: f64,
     s: f64,
-) -> (f64, f64, f64, bool) {
+) -> (Pair, bool) {
     let sc = &ell.s;
     let (p1, e1) = two_prod_x::<FMA>(rh, s);
     let e1 = e1 + rl * s;
@@ -420,55 +472,87 @@ fn polish_cert<const FMA: bool>(
     let g = t2 + (((t2e + t1e) + e1) - e2 - e3);
     let gp = rh * c + kz * s - sc.ae2 * (c - s) * (c + s);
     let d = g / gp;
-    let c1 = c + s * d;
-    let s1 = s - c * d;
     let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
+    let pair = newton_turn(c, s, dn, d, gp, gpp);
     let m = rh + kz + 4.0 * sc.ae2;
     let ad = d.abs();
     let agp = gp.abs();
     let cert = (ad <= 1e-6)
         & (4.0 * ad * m <= agp)
         & (2.0 * (gpp.abs() + 2.0 * ad * m) * (d * d) <= NEWTON_TOL * agp)
-        & (c1 > 0.0)
-        & (s1 > 0.0);
-    (c1, s1, dn + d * d, cert)
+        & (pair.c > 0.0)
+        & (pair.s > 0.0);
+    (pair, cert)
 }
 
-/// Latitude and height from the reduced-latitude pair `(c, s)` of the foot, `c^2 + s^2 = 1 + dn`.
+/// Latitude and height from the reduced-latitude pair of the foot (general path).
 ///
-/// With `N = (b c, a s)` (the normal's direction) and the foot `F = (a c, b s)/nu` on the ellipse,
-/// `F . N = a b nu` exactly, so `h = (p . N - a b nu)/|N|`: no support-function square root, and
-/// `p . N - a b` is formed in double-double because both are of the size of a while h may be much
-/// smaller (deep points). Latitude is `atan2(a s, b c)`: no division by cos, no arcsin.
+/// Latitude is `atan2(a s, b c)` on the double-double normal of [`finish_dd`], so it is the
+/// correct rounding of the exact latitude but for about 2^-100 relative: no division by cos, no
+/// arcsin. Where a component of the normal is below 1e-200 (the error-free products of the inlined
+/// `atan2` would underflow) libm's `atan2` of the rounded normal is used instead.
 #[inline]
-fn finish(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64, c: f64, s: f64, dn: f64) -> (f64, f64) {
-    let (nx, nz, h) = finish_height::<false>(ell, rs, rs_lo, zs, c, s, dn);
-    (nz.atan2(nx), h)
+fn finish(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64, pair: Pair) -> (f64, f64) {
+    let (nx, nz, corr, h) = finish_dd::<false>(ell, rs, rs_lo, zs, pair);
+    let lat = if nx.min(nz) > 1e-200 {
+        atan2_acc_corr::<false>(nz, nx, corr)
+    } else {
+        nz.atan2(nx)
+    };
+    (lat, h)
 }
 
-/// The normal's direction `(b c, a s)` (rounded) and the height, for [`finish`].
+/// The normal `N = (b c, a s)` (rounded, with the first-order change of its angle from the low
+/// parts, `corr`, for [`atan2_acc_corr`]) and the height.
+///
+/// With the foot `F = (a c, b s)/nu` on the ellipse, `F . N = a b nu` exactly, so
+/// `h = (p . N - a b nu)/|N|`: no support-function square root. `p . N - a b nu` and `|N|` are
+/// formed in double-double (both terms of the difference are of the size of a while h may be much
+/// smaller), and the quotient is rounded once, so h is within about half an ulp of its exact value.
 #[inline(always)]
-fn finish_height<const FMA: bool>(
+fn finish_dd<const FMA: bool>(
     ell: &Ellipsoid,
     rs: f64,
     rs_lo: f64,
     zs: f64,
-    c: f64,
-    s: f64,
-    dn: f64,
-) -> (f64, f64, f64) {
+    pair: Pair,
+) -> (f64, f64, f64, f64) {
     let sc = &ell.s;
+    let Pair {
+        c,
+        c_lo,
+        s,
+        s_lo,
+        dn,
+    } = pair;
     let (nx, nx_e) = two_prod_x::<FMA>(sc.b, c);
-    let nx_lo = nx_e + sc.b_lo * c;
+    let nx_lo = nx_e + (sc.b_lo * c + sc.b * c_lo);
     let (nz, nz_e) = two_prod_x::<FMA>(sc.a, s);
+    let nz_lo = nz_e + sc.a * s_lo;
     let (p1, e1) = two_prod_x::<FMA>(rs, nx);
     let (p2, e2) = two_prod_x::<FMA>(zs, nz);
     let (num, num_e) = two_sum(p1, p2);
-    let num_lo = num_e + e1 + e2 + rs * nx_lo + zs * nz_e + rs_lo * nx;
+    let num_lo = num_e + e1 + e2 + rs * nx_lo + zs * nz_lo + rs_lo * nx;
     let (diff, diff_e) = two_sum(num, -sc.ab);
     let diff_lo = diff_e + num_lo - sc.ab_lo - 0.5 * dn * sc.ab;
-    let n = (nx * nx + nz * nz).sqrt();
-    (nx, nz, (diff + diff_lo) / n * sc.unit)
+    // |N|^2 and |N| as double-doubles.
+    let (xx, xx_e) = two_prod_x::<FMA>(nx, nx);
+    let (zz, zz_e) = two_prod_x::<FMA>(nz, nz);
+    let (n2, n2_e) = two_sum(xx, zz);
+    let n2_lo = n2_e + (xx_e + zz_e) + 2.0 * (nx * nx_lo + nz * nz_lo);
+    let n = n2.sqrt();
+    let inv_n = 1.0 / n;
+    let (nn, nn_e) = two_prod_x::<FMA>(n, n);
+    let n_lo = (((n2 - nn) - nn_e) + n2_lo) * (0.5 * inv_n);
+    // h = (diff + diff_lo)/(n + n_lo), one rounding: q, then the exact remainder.
+    let d_hi = diff + diff_lo;
+    let d_lo = diff_lo - (d_hi - diff);
+    let q = d_hi * inv_n;
+    let (qn, qn_e) = two_prod_x::<FMA>(q, n);
+    let r = ((d_hi - qn) - qn_e) + (d_lo - q * n_lo);
+    let h = (q + r * inv_n) * sc.unit;
+    let corr = (nx * nz_lo - nz * nx_lo) * (inv_n * inv_n);
+    (nx, nz, corr, h)
 }
 
 /// Exact answer on the equatorial plane (`z = 0`, `r > 0`), `rs + rs_lo` in scaled units.
@@ -489,7 +573,14 @@ fn equatorial_plane(ell: &Ellipsoid, rs: f64, rs_lo: f64) -> (f64, f64) {
     }
     // Inside the focal disk: two mirror feet; we return the northern one.
     let s = (one_m_c * (1.0 + c)).sqrt();
-    finish(ell, rs, rs_lo, 0.0, c, s, norm_defect(c, s))
+    let pair = Pair {
+        c,
+        c_lo,
+        s,
+        s_lo: 0.0,
+        dn: norm_defect(c, s) + 2.0 * c * c_lo,
+    };
+    finish(ell, rs, rs_lo, 0.0, pair)
 }
 
 /// Sofair (2000), revised formulas, with the radicand and `w` rewritten without cancellation and
@@ -642,6 +733,50 @@ pub(crate) fn core_foot(ell: &Ellipsoid, rs: f64, zs: f64) -> (f64, f64) {
     pair(theta)
 }
 
+/// Latitude (>= 0) of a far point (`max(r, |z|) > 2^60 a`) to the correct rounding: the direction
+/// `atan2(|z|, r)` with `r` as a double-double and the first-order ellipsoid term: with `psi` the
+/// direction, the geodetic latitude is `psi + e^2 (a/d) sin(psi) cos(psi)` to a relative
+/// `e^2 (a/d)^2 + e^4 a/d`, below 2^-66 of the term itself (`d = |p|`). The point is first scaled
+/// by a power of two to a largest coordinate in [1, 2). Returns `None` where a coordinate is so much
+/// smaller than the largest that the scaled products would underflow (the caller keeps libm's
+/// `atan2` of the rounded direction there).
+fn far_latitude(ell: &Ellipsoid, x: f64, y: f64, z: f64) -> Option<f64> {
+    let m = x.abs().max(y.abs()).max(z.abs());
+    // Power of two at or below m (m is normal and finite here), and its inverse.
+    let unit = f64::from_bits(m.to_bits() & 0x7ff0_0000_0000_0000);
+    let scale = 1.0 / unit;
+    let (xs, ys, zs) = (x * scale, y * scale, z.abs() * scale);
+    let r = planar_radius(xs, ys);
+    if !(r.min(zs) > 1e-200) {
+        return None;
+    }
+    let r_lo = planar_radius_lo(xs, ys, r);
+    let d2 = r * r + zs * zs;
+    let d = d2.sqrt();
+    // a/d in the scaled units: a * scale underflows to 0 only when the term is far below rounding.
+    let a_over_d = (ell.a * scale) / d;
+    let corr = -zs * r_lo / d2 + ell.e2 * a_over_d * (zs * r / d2);
+    Some(atan2_acc_corr::<false>(zs, r, corr))
+}
+
+/// Latitude (>= 0) of a point next to the equatorial plane outside the focal disk
+/// (`z < 1e-200` in scaled units, `z < 1e-30 r`, `r >= 2 a e^2`), to the correct rounding, and its
+/// height. There `g` is linear in beta to a relative `(z/r)^2 < 1e-60`, and the normal condition gives
+/// `lat = z/(r - a e^2)`, formed as a double-double quotient on `z` scaled up by 2^600 (exact) so
+/// that no error term underflows; the height is the equatorial one, `r - a`.
+fn near_equatorial_plane(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64) -> (f64, f64) {
+    let sc = &ell.s;
+    let (den, den_e) = two_sum(rs, -sc.ae2);
+    let den_lo = den_e + (rs_lo - sc.ae2_lo);
+    let up = pow2(600);
+    let zb = zs * up;
+    let q = zb / den;
+    let (p, e) = two_prod(q, den);
+    let q_lo = (((zb - p) - e) - q * den_lo) / den;
+    let lat = (q + q_lo) * (1.0 / up);
+    (lat, ((rs - sc.a) + rs_lo) * sc.unit)
+}
+
 /// Far path: the ellipsoid is below the rounding of the point's magnitude (`r`, `z` unscaled).
 fn far(ell: &Ellipsoid, r: f64, z: f64) -> (f64, f64) {
     far_scaled(ell, r, z, 1.0)
@@ -707,6 +842,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
     out: &mut [Geodetic],
 ) {
     let (mut nxs, mut nzs, mut hs) = ([0.0; CHUNK], [0.0; CHUNK], [0.0; CHUNK]);
+    let mut corrs = [0.0; CHUNK];
     let mut ok = [false; CHUNK];
     let (mut klat, mut klon) = ([0.0; CHUNK], [0.0; CHUNK]);
     let (mut tlat_hi, mut tlat_lo) = ([0.0; CHUNK], [0.0; CHUNK]);
@@ -715,6 +851,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
         let w = Scratch {
             nxs: &mut nxs,
             nzs: &mut nzs,
+            corrs: &mut corrs,
             hs: &mut hs,
             ok: &mut ok,
             klat: &mut klat,
@@ -735,6 +872,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
 struct Scratch<'a> {
     nxs: &'a mut [f64; CHUNK],
     nzs: &'a mut [f64; CHUNK],
+    corrs: &'a mut [f64; CHUNK],
     hs: &'a mut [f64; CHUNK],
     ok: &'a mut [bool; CHUNK],
     klat: &'a mut [f64; CHUNK],
@@ -758,6 +896,7 @@ fn staged_chunk<const FMA: bool>(
     let Scratch {
         nxs,
         nzs,
+        corrs,
         hs,
         ok,
         klat,
@@ -786,10 +925,11 @@ fn staged_chunk<const FMA: bool>(
             & fast
             & fused_ok(p.x, p.y);
         let r_lo = planar_radius_lo_unchecked_x::<FMA>(p.x, p.y, r);
-        let (nx, nz, h, cert) =
+        let (nx, nz, corr, h, cert) =
             fast_lane::<FMA>(ell, r * sc.inv_unit, r_lo * sc.inv_unit, z * sc.inv_unit);
         nxs[i] = nx;
         nzs[i] = nz;
+        corrs[i] = corr;
         hs[i] = h;
         ok[i] = good & cert;
         klat[i] = atan2_index_f64(nz, nx);
@@ -808,9 +948,9 @@ fn staged_chunk<const FMA: bool>(
     for i in 0..n {
         let p = pin[i];
         let (kt, kn) = (klat[i], klon[i]);
-        let lat_abs = atan2_rest::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i]);
+        let lat_abs = atan2_rest::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i], corrs[i]);
         nxs[i] = if p.z < 0.0 { -lat_abs } else { lat_abs };
-        nzs[i] = atan2_rest::<FMA>(p.y, p.x, kn, tlon_hi[i], tlon_lo[i]);
+        nzs[i] = atan2_rest::<FMA>(p.y, p.x, kn, tlon_hi[i], tlon_lo[i], 0.0);
     }
     // Stage 4: store every lane without a branch, then redo the (rare) lanes that need the
     // general function.

@@ -9,10 +9,13 @@ use geodetic::{to_ecef, to_geodetic, Ecef, Ellipsoid, Geodetic};
 use std::collections::BTreeMap;
 use support::{h_err_ulp, lat_condition_bound, lat_err, ulp, Point};
 
-/// |dlat| bound (rad): the target, about 2 nm on the ground; 1.35 ulp of pi/2.
+/// |dlat| bound in ulp of the exact latitude: correct rounding (the exact latitude is kept as a
+/// double-double, so the error is measured against it, not against its rounding).
+const TOL_LAT_ULP: f64 = 0.5;
+/// |dlat| bound (rad) at the focal-disk edge, below the condition-number bound: 1.35 ulp of pi/2.
 const TOL_LAT: f64 = 3e-16;
-/// |dh| bound in ulp of max(|h|, |p|): the target (a few roundings of the inputs' scale).
-const TOL_H_ULP: f64 = 3.0;
+/// |dh| bound in ulp of max(|h|, |p|): the rounding of h plus the rounding of the inputs' scale.
+const TOL_H_ULP: f64 = 1.0;
 /// |dlon| bound in ulp of the exact longitude: libm's atan2 is faithfully rounded.
 const TOL_LON_ULP: f64 = 1.0;
 /// Forward map bound in ulp of max(|p|, |h|): N, sin and cos each round once. Relative to |h| as well
@@ -48,7 +51,7 @@ fn check(p: &Point, stats: &mut RegionStats) {
         // The problem itself is ill-conditioned at the focal-disk edge.
         TOL_LAT.max(lat_condition_bound(p, ell.a(), ell.b()))
     } else {
-        TOL_LAT
+        TOL_LAT_ULP * ulp(p.lat.hi)
     };
     let mut why = Vec::new();
     if p.h.hi.is_infinite() {

@@ -64,8 +64,11 @@ fn core_solver_agrees_with_the_main_path_where_both_apply() {
         let (c1, s1) = sofair_foot(&ell, rs, zs).expect("q > 0 here");
         let (c2, s2) = core_foot(&ell, rs, zs);
         let (b1, b2) = (s1.atan2(c1), s2.atan2(c2));
-        let (p1, q1, _) = polish(&ell, rs, 0.0, zs, c1, s1);
-        let (p2, q2, _) = polish(&ell, rs, 0.0, zs, c2, s2);
+        let (pa, pb) = (
+            polish(&ell, rs, 0.0, zs, c1, s1),
+            polish(&ell, rs, 0.0, zs, c2, s2),
+        );
+        let (p1, q1, p2, q2) = (pa.c, pa.s, pb.c, pb.s);
         assert!(
             (b1 - b2).abs() < 1e-13,
             "({r}, {z}): closed form {b1} vs core {b2}"
@@ -86,7 +89,9 @@ fn polish_converges_quadratically() {
     let (c, s) = core_foot(&ell, rs, zs);
     let beta = s.atan2(c);
     let (sp, cp) = (beta + 1e-9).sin_cos();
-    let (c1, s1, dn) = polish(&ell, rs, 0.0, zs, cp, sp);
+    let Pair {
+        c: c1, s: s1, dn, ..
+    } = polish(&ell, rs, 0.0, zs, cp, sp);
     assert!(
         (s1.atan2(c1) - beta).abs() < 4e-16,
         "{} vs {beta}",
@@ -121,7 +126,7 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             // r and z from 1 m to 1e8 m, log-spaced, so the core and the focal disk are in.
             let r = 10f64.powf(f64::from(i) * 0.2);
             let z = 10f64.powf(f64::from(j) * 0.2);
-            let (nx, nz, h, ok) = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+            let (nx, nz, corr, h, ok) = fast_lane::<false>(&ell, r * u, 0.0, z * u);
             let near_earth = (r.hypot(z) - 6.37e6).abs() < 1e5;
             assert!(
                 ok || !near_earth,
@@ -132,7 +137,7 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             }
             certified += 1;
             let (lat_g, h_g) = meridian_general(&ell, r * u, 0.0, z * u);
-            let lat = atan2_acc::<false>(nz, nx);
+            let lat = atan2_acc_corr::<false>(nz, nx, corr);
             assert!(
                 (lat - lat_g).abs() <= TOL_LAT_PATHS,
                 "({r}, {z}): {lat} vs {lat_g}"
