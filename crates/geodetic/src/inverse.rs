@@ -337,13 +337,13 @@ pub(crate) struct Pair {
     pub dn: f64,
 }
 
-/// The pair `(c, s)` turned by the Newton step `d` from the residual `g` and the derivatives
-/// `gp`, `gpp` at it, to second order: the root lies at `beta - d - gpp d^2/(2 gp) + O(d^3)`.
+/// The pair `(c, s)` turned by the Newton step `d = g/g'` (with `inv_gp = 1/g'`) and `gpp = g''`,
+/// to second order: the root lies at `beta - d - g'' d^2/(2 g') + O(d^3)`.
 /// The turned pair is kept as double-doubles (the products `s delta`, `c delta` are rounded, an
 /// error below `2^-53 |delta|`), and its norm defect is `(1 + dn)(1 + delta^2) - 1`.
 #[inline(always)]
-fn newton_turn(c: f64, s: f64, dn: f64, d: f64, gp: f64, gpp: f64) -> Pair {
-    let delta = d + 0.5 * gpp * (d * d) / gp;
+fn newton_turn(c: f64, s: f64, dn: f64, d: f64, inv_gp: f64, gpp: f64) -> Pair {
+    let delta = d + (0.5 * gpp) * (d * d) * inv_gp;
     let (c1, c1_lo) = two_sum(c, s * delta);
     let (s1, s1_lo) = two_sum(s, -(c * delta));
     Pair {
@@ -381,8 +381,9 @@ fn polish(ell: &Ellipsoid, rh: f64, rl: f64, z: f64, c: f64, s: f64) -> Pair {
     let g = t2 + (((t2e + t1e) + e1) - e2 - e3);
     let gp = rh * c + kz * s - sc.ae2 * (c - s) * (c + s);
     let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
-    let d = g / gp;
-    let turned = newton_turn(c, s, dn, d, gp, gpp);
+    let inv_gp = 1.0 / gp;
+    let d = g * inv_gp;
+    let turned = newton_turn(c, s, dn, d, inv_gp, gpp);
     if turned.c >= 0.0
         && turned.s >= 0.0
         && turned.c.is_finite()
@@ -471,9 +472,10 @@ fn polish_cert<const FMA: bool>(
     let (t2, t2e) = two_sum(t1, -p3);
     let g = t2 + (((t2e + t1e) + e1) - e2 - e3);
     let gp = rh * c + kz * s - sc.ae2 * (c - s) * (c + s);
-    let d = g / gp;
+    let inv_gp = 1.0 / gp;
+    let d = g * inv_gp;
     let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
-    let pair = newton_turn(c, s, dn, d, gp, gpp);
+    let pair = newton_turn(c, s, dn, d, inv_gp, gpp);
     let m = rh + kz + 4.0 * sc.ae2;
     let ad = d.abs();
     let agp = gp.abs();
