@@ -16,19 +16,17 @@ use crate::dd::{fast_two_sum, two_prod_x, two_sum};
 /// `atan2(+-0, x<0) = +-pi`). Outside that domain the result is unspecified (not a panic).
 #[inline(always)]
 pub(crate) fn atan2_acc<const FMA: bool>(y: f64, x: f64) -> f64 {
-    let kf = atan2_index_f64(y, x);
-    let k = table_slot(kf);
-    atan2_rest::<FMA>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k])
+    atan2_acc_corr::<FMA>(y, x, 0.0)
 }
 
-/// The table index of [`atan2_acc`]: the nearest `k/64` to `min(|x|, |y|)/max(|x|, |y|)`, in the
-/// second release's form (saturating `as i32`; the same values as [`table_slot`] of
-/// [`atan2_index_f64`]), kept for that release's benchmarked kernel.
+/// [`atan2_acc`] of `(y + y_lo, x + x_lo)`: `corr` is `(x y_lo - y x_lo)/(x^2 + y^2)`, the first-order
+/// change of the angle, added to the result's low part before its single rounding (the second
+/// order is below `(|x_lo| + |y_lo|)^2/(x^2 + y^2)`, about 2^-106 relative for double-double inputs).
 #[inline(always)]
-pub(crate) fn atan2_index_round2(y: f64, x: f64) -> usize {
-    let (ax, ay) = (x.abs(), y.abs());
-    let t = ax.min(ay) / ax.max(ay);
-    ((t * 64.0 + 0.5) as i32).clamp(0, 64) as usize
+pub(crate) fn atan2_acc_corr<const FMA: bool>(y: f64, x: f64, corr: f64) -> f64 {
+    let kf = atan2_index_f64(y, x);
+    let k = table_slot(kf);
+    atan2_rest::<FMA>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], corr)
 }
 
 /// The table index of [`atan2_acc`] (the nearest `k/64` to `min(|x|, |y|)/max(|x|, |y|)`) as an
@@ -41,7 +39,7 @@ pub(crate) fn atan2_index_f64(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let t = ax.min(ay) / ax.max(ay);
     // t*64 + 0.5 >= 0, so truncation is the floor; `max` first maps NaN (0/0) to 0, `min` keeps
-    // the index in range: the same index as [`atan2_index_round2`].
+    // the index in range.
     (t * 64.0 + 0.5).trunc().max(0.0).min(64.0)
 }
 
@@ -74,9 +72,16 @@ pub(crate) const ATAN_K64_LO: [f64; 65] = {
     t
 };
 
-/// [`atan2_acc`] given `k = atan2_index_f64(y, x)` and the table entry `ATAN_K64[k]`.
+/// [`atan2_acc_corr`] given `k = atan2_index_f64(y, x)` and the table entry `ATAN_K64[k]`.
 #[inline(always)]
-pub(crate) fn atan2_rest<const FMA: bool>(y: f64, x: f64, k: f64, a_hi: f64, a_lo: f64) -> f64 {
+pub(crate) fn atan2_rest<const FMA: bool>(
+    y: f64,
+    x: f64,
+    k: f64,
+    a_hi: f64,
+    a_lo: f64,
+    corr: f64,
+) -> f64 {
     let ax = x.abs();
     let ay = y.abs();
     let swap = ay > ax;
@@ -118,7 +123,9 @@ pub(crate) fn atan2_rest<const FMA: bool>(y: f64, x: f64, k: f64, a_hi: f64, a_l
     let sigma = if swap == neg_x { 1.0 } else { -1.0 };
     let (s1, e1) = two_sum(c_hi, sigma * a_hi);
     let (s2, e2) = two_sum(s1, sigma * u);
-    let alpha = s2 + ((e2 + e1) + (c_lo + sigma * theta_lo));
+    // `corr` is the change of atan2(y, x) itself; alpha is atan2(|y|, x), flipped below.
+    let corr_alpha = if y.is_sign_negative() { -corr } else { corr };
+    let alpha = s2 + (((e2 + e1) + (c_lo + sigma * theta_lo)) + corr_alpha);
     alpha.copysign(y)
 }
 
@@ -128,6 +135,14 @@ mod tests {
 
     /// libm's atan2 is within 1 ulp of the exact value, ours within 0.51: they may differ by 1.
     const TOL_VS_LIBM_ULP: f64 = 1.0;
+
+    /// The table index in its plain form (round to nearest through Rust's saturating cast, NaN to
+    /// 0), against which the conversion-free [`atan2_index_f64`] is checked.
+    fn nearest_index_by_cast(y: f64, x: f64) -> usize {
+        let (ax, ay) = (x.abs(), y.abs());
+        let t = ax.min(ay) / ax.max(ay);
+        ((t * 64.0 + 0.5) as i32).clamp(0, 64) as usize
+    }
 
     fn ulp(v: f64) -> f64 {
         let a = v.abs();
@@ -222,7 +237,11 @@ mod tests {
         for (y, x) in cases {
             let kf = atan2_index_f64(y, x);
             let k = table_slot(kf);
-            assert_eq!(k, atan2_index_round2(y, x), "atan2 index at ({y:e}, {x:e})");
+            assert_eq!(
+                k,
+                nearest_index_by_cast(y, x),
+                "atan2 index at ({y:e}, {x:e})"
+            );
             assert_eq!(kf, k as f64, "index as f64 at ({y:e}, {x:e})");
         }
     }

@@ -1,10 +1,30 @@
 //! Unit tests of the inverse's internals: identities between its independent paths.
 
 use super::*;
-use crate::baselines::sofair_printed;
 
 /// The printed formula's own error off the equator and the axis (accuracy table: up to 2e-9 rad).
 const TOL_PRINTED: f64 = 3e-9;
+
+/// Sofair (2000), the revised algorithm exactly as printed (the cancelling radicand, the `arcsin`
+/// closing), for a meridian point with `r, z > 0` in metres and `q > 0`: the latitude.
+#[allow(non_snake_case)] // mirrors the paper's P, Q, N_e
+fn sofair_printed_lat(ell: &Ellipsoid, r0: f64, z0: f64) -> f64 {
+    let (a, b, e2, eps2) = (ell.a, ell.b, ell.e2, ell.ep2);
+    let pp = z0 / eps2;
+    let s = r0 * r0 / (e2 * eps2);
+    let q = pp * pp - b * b + s;
+    assert!(q > 0.0, "({r0}, {z0}) is in the core");
+    let u = pp / q.sqrt();
+    let v = b * b * u * u / q;
+    let P = 27.0 * v * s / q;
+    let Q = ((P + 1.0).sqrt() + P.sqrt()).powf(2.0 / 3.0);
+    let t = (1.0 + Q + 1.0 / Q) / 6.0;
+    let c = (u * u - 1.0 + 2.0 * t).sqrt();
+    let w = (c - u) / 2.0;
+    let z = q.sqrt() * (w + ((t * t + v).sqrt() - u * w - t / 2.0 - 0.25).sqrt());
+    let Ne = a * (1.0 + eps2 * z * z / (b * b)).sqrt();
+    ((eps2 + 1.0) * (z / Ne)).asin()
+}
 
 /// Sofair's closed form, rewritten, agrees with the paper's printed formula wherever the printed
 /// one is usable (away from the equator and the axis), to the printed formula's accuracy.
@@ -20,11 +40,10 @@ fn rewritten_radicand_matches_the_printed_formula_off_the_equator() {
     ] {
         let (c, s) = sofair_foot(&ell, r * ell.s.inv_unit, z * ell.s.inv_unit).expect("q > 0");
         let lat = (ell.s.a * s).atan2(ell.s.b * c);
-        let printed = sofair_printed(&ell, Ecef { x: r, y: 0.0, z });
+        let printed = sofair_printed_lat(&ell, r, z);
         assert!(
-            (lat - printed.lat).abs() < TOL_PRINTED,
-            "({r}, {z}): {lat} vs printed {}",
-            printed.lat
+            (lat - printed).abs() < TOL_PRINTED,
+            "({r}, {z}): {lat} vs printed {printed}"
         );
     }
 }
@@ -45,8 +64,11 @@ fn core_solver_agrees_with_the_main_path_where_both_apply() {
         let (c1, s1) = sofair_foot(&ell, rs, zs).expect("q > 0 here");
         let (c2, s2) = core_foot(&ell, rs, zs);
         let (b1, b2) = (s1.atan2(c1), s2.atan2(c2));
-        let (p1, q1, _) = polish(&ell, rs, 0.0, zs, c1, s1);
-        let (p2, q2, _) = polish(&ell, rs, 0.0, zs, c2, s2);
+        let (pa, pb) = (
+            polish(&ell, rs, 0.0, zs, c1, s1),
+            polish(&ell, rs, 0.0, zs, c2, s2),
+        );
+        let (p1, q1, p2, q2) = (pa.c, pa.s, pb.c, pb.s);
         assert!(
             (b1 - b2).abs() < 1e-13,
             "({r}, {z}): closed form {b1} vs core {b2}"
@@ -67,7 +89,9 @@ fn polish_converges_quadratically() {
     let (c, s) = core_foot(&ell, rs, zs);
     let beta = s.atan2(c);
     let (sp, cp) = (beta + 1e-9).sin_cos();
-    let (c1, s1, dn) = polish(&ell, rs, 0.0, zs, cp, sp);
+    let Pair {
+        c: c1, s: s1, dn, ..
+    } = polish(&ell, rs, 0.0, zs, cp, sp);
     assert!(
         (s1.atan2(c1) - beta).abs() < 4e-16,
         "{} vs {beta}",
@@ -102,7 +126,7 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             // r and z from 1 m to 1e8 m, log-spaced, so the core and the focal disk are in.
             let r = 10f64.powf(f64::from(i) * 0.2);
             let z = 10f64.powf(f64::from(j) * 0.2);
-            let (nx, nz, h, ok) = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+            let (nx, nz, corr, h, ok) = fast_lane::<false>(&ell, r * u, 0.0, z * u);
             let near_earth = (r.hypot(z) - 6.37e6).abs() < 1e5;
             assert!(
                 ok || !near_earth,
@@ -113,7 +137,7 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             }
             certified += 1;
             let (lat_g, h_g) = meridian_general(&ell, r * u, 0.0, z * u);
-            let lat = atan2_acc::<false>(nz, nx);
+            let lat = atan2_acc_corr::<false>(nz, nx, corr);
             assert!(
                 (lat - lat_g).abs() <= TOL_LAT_PATHS,
                 "({r}, {z}): {lat} vs {lat_g}"
