@@ -2,8 +2,8 @@
 //! stated from the convergence study (crates/rapier-engine/README.md). (That the rapier crate
 //! shares no code with the referee is checked in `architecture`.)
 
-use rapier_engine::compare::{compare, Comparison};
 use rapier_engine::{run, ContactGeometry, RapierOptions};
+use report::{compare_trajectories as compare, TrajectoryComparison as Comparison};
 use scenario::{Coupling, Scenario};
 
 fn scenario() -> Scenario {

@@ -214,7 +214,7 @@ fn satellite_momentum_change_equals_integrated_contact_loads() {
         )
     };
     let dp = sat_mp.mass * (sat1.velocity - sat0.velocity);
-    let dl = sat1.inertia_world(&sat_mp) * sat1.omega - sat0.inertia_world(&sat_mp) * sat0.omega;
+    let dl = sat_mp.inertia_world(&sat1) * sat1.omega - sat_mp.inertia_world(&sat0) * sat0.omega;
     let (impulse, normal, moment, friction) = (quad(0), quad(1), quad(2), quad(3));
     assert!(dp.x > 10.0, "the satellite must be pushed (dp = {dp})");
     assert!(

@@ -7,7 +7,6 @@
 //! # What this crate does not do
 //! It does not depend on the reference solver (`multibody`, `reference-engine`).
 pub mod astronaut;
-pub mod compare;
 pub mod convert;
 pub mod error;
 pub mod ik;

@@ -34,7 +34,7 @@ use crate::ik::PostureSolver;
 use crate::options::{ContactGeometry, ExtensionSource, RapierOptions};
 use crate::setup::{initial_state, targets, Assembly, InitialState};
 use crate::shapes::{v_guide_shape, FacetedRing, RingGeometry};
-use crate::task::{self, BodyMotion, TaskInputs};
+use crate::task::{self, BodyMotion, ParryRing, TaskInputs};
 use task_physics::{ContactSample, HandSample, Sample as TrajSample, TaskForces, Trajectory};
 
 /// Time step of the central differences that give the posture rates, s.
@@ -234,43 +234,9 @@ fn gated_forces(
     let inputs = TaskInputs {
         shoulder_mid: *mid,
         shoulder_mid_velocity: *mid_v,
-        ring_radius: radius,
+        ring: ParryRing { radius, gate },
     };
-    let mut f = task::forces(scenario, bar, sat, &inputs);
-    if !(gate[0] && gate[1]) {
-        // Re-run the laws with the gated side's contact removed, so the hand law (eq. 5) sees
-        // only the friction that acts.
-        let zero = |c: &mut task_physics::ContactForce| {
-            c.in_contact = false;
-            c.radial_active = false;
-            c.f_n = 0.0;
-            c.f_r = 0.0;
-            c.f_t = 0.0;
-            c.force = Vector3::zeros();
-        };
-        if !gate[0] {
-            zero(&mut f.left);
-        }
-        if !gate[1] {
-            zero(&mut f.right);
-        }
-        let b = bar.state();
-        let s = sat.state();
-        let ring = &scenario.satellite.ring;
-        let n = nalgebra::Unit::new_normalize(s.vector_world(ring.normal_body.as_ref()));
-        f.hand = task_physics::hand_forces(
-            &scenario.hand,
-            &b,
-            &scenario.bar,
-            &n,
-            ring.radius,
-            f.hand.e,
-            f.hand.e_dot,
-            &f.left.friction_on_bar(),
-            &f.right.friction_on_bar(),
-        );
-    }
-    f
+    task::forces(scenario, bar, sat, &inputs)
 }
 
 fn apply_contact_loads(world: &mut PhysicsWorld, tb: &TaskBodies, f: &TaskForces) {

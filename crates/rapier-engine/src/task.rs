@@ -1,12 +1,12 @@
 //! The task laws of the `task-physics` crate (eqs. 1-5) evaluated on rapier's bodies.
 //!
-//! Both engines call the very same functions: with the analytic ring this is
-//! `task_physics::task_forces`; with the parry ring the contact law runs on the faceted ring
-//! (see [`TaskInputs::ring_radius`]) and the hand law is fed with that contact's friction.
+//! Both engines call the very same function, `task_physics::task_forces_on`: the reference engine
+//! with the exact ring, rapier with [`ParryRing`] (the exact circle with the analytic geometry;
+//! the faceted ring's radius at each apex and the narrow-phase gate with the parry geometry).
 
-use nalgebra::{Isometry3, Translation3, Unit, Vector3};
-use scenario::{Ring, Scenario};
-use task_physics::{arm_extension, contact_force, hand_forces, task_forces, BodyState, TaskForces};
+use nalgebra::{Isometry3, Translation3, Vector3};
+use scenario::{Ring, Scenario, Side};
+use task_physics::{task_forces_on, BodyState, ContactRing, TaskForces};
 
 /// Pose and twist of a rigid body (world frame; `velocity` of the CoM, which is the body origin).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +45,43 @@ impl BodyMotion {
     }
 }
 
+/// The ring as the contact law sees it on rapier, per side (left, right).
+///
+/// With the analytic geometry both radii are `None` (the exact circle) and both gates open. With
+/// the parry geometry each radius is the faceted ring's at the apex's azimuth (the radial distance
+/// of parry's projection of the apex onto the faceted ring), m, and a side is gated shut while the
+/// narrow phase does not report its pair.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParryRing {
+    /// Per side: `None` for the exact circle, or the faceted ring's radius on the apex's radial
+    /// line, m.
+    pub radius: [Option<f64>; 2],
+    /// Per side: whether the narrow phase reports the pair (a gated side exerts nothing).
+    pub gate: [bool; 2],
+}
+
+impl ParryRing {
+    /// The exact circle, both sides free to touch.
+    pub const EXACT: ParryRing = ParryRing {
+        radius: [None, None],
+        gate: [true, true],
+    };
+}
+
+fn side_index(side: Side) -> usize {
+    usize::from(side == Side::Right)
+}
+
+impl ContactRing for ParryRing {
+    fn contact_radius(&self, side: Side, ring: &Ring) -> f64 {
+        self.radius[side_index(side)].unwrap_or(ring.radius)
+    }
+
+    fn can_touch(&self, side: Side) -> bool {
+        self.gate[side_index(side)]
+    }
+}
+
 /// What the task laws need beyond the two bodies.
 #[derive(Clone, Copy, Debug)]
 pub struct TaskInputs {
@@ -52,66 +89,23 @@ pub struct TaskInputs {
     pub shoulder_mid: Vector3<f64>,
     /// Its velocity, m/s.
     pub shoulder_mid_velocity: Vector3<f64>,
-    /// Per side (left, right): `None` for the exact circle, or the radius of the faceted ring at
-    /// the apex's azimuth (the radial distance of parry's projection of the apex onto the faceted
-    /// ring), m. The law's ring point is then the faceted ring's point on the apex's radial line.
-    pub ring_radius: [Option<f64>; 2],
+    /// The ring each v-guide's contact law is measured against.
+    pub ring: ParryRing,
 }
 
-/// Eqs. 1-5 at one instant.
+/// Eqs. 1-5 at one instant: `task_physics::task_forces_on` with rapier's ring.
 pub fn forces(
     scenario: &Scenario,
     bar: &BodyMotion,
     satellite: &BodyMotion,
     inputs: &TaskInputs,
 ) -> TaskForces {
-    let (b, s) = (bar.state(), satellite.state());
-    if inputs.ring_radius == [None, None] {
-        return task_forces(
-            scenario,
-            &b,
-            &s,
-            &inputs.shoulder_mid,
-            &inputs.shoulder_mid_velocity,
-        );
-    }
-    let ring_for = |r: Option<f64>| Ring {
-        radius: r.unwrap_or(scenario.satellite.ring.radius),
-        ..scenario.satellite.ring.clone()
-    };
-    let left = contact_force(
-        &b,
-        &scenario.bar.guide_left_body,
-        &s,
-        &ring_for(inputs.ring_radius[0]),
-        &scenario.contact,
-    );
-    let right = contact_force(
-        &b,
-        &scenario.bar.guide_right_body,
-        &s,
-        &ring_for(inputs.ring_radius[1]),
-        &scenario.contact,
-    );
-    let wheel = b.point_world(&scenario.bar.wheel_centre_body);
-    let (e, e_dot) = arm_extension(
+    task_forces_on(
+        scenario,
+        &inputs.ring,
+        &bar.state(),
+        &satellite.state(),
         &inputs.shoulder_mid,
         &inputs.shoulder_mid_velocity,
-        &wheel,
-        &b.point_velocity(&wheel),
-    );
-    let ring = &scenario.satellite.ring;
-    let n = Unit::new_normalize(s.vector_world(ring.normal_body.as_ref()));
-    let hand = hand_forces(
-        &scenario.hand,
-        &b,
-        &scenario.bar,
-        &n,
-        ring.radius,
-        e,
-        e_dot,
-        &left.friction_on_bar(),
-        &right.friction_on_bar(),
-    );
-    TaskForces { left, right, hand }
+    )
 }

@@ -159,7 +159,7 @@ fn parry_and_analytic_ring_agree_while_the_lip_is_in_the_guide() {
         parry.faceting_error < 1e-4
             && parry.max_ring_point_difference <= parry.faceting_error + 1e-12
     );
-    let c = rapier_engine::compare::compare(&circle.trajectory, &parry.trajectory).unwrap();
+    let c = report::compare_trajectories(&circle.trajectory, &parry.trajectory).unwrap();
     for side in 0..2 {
         let d = c.contact_start_diff[side].expect("both touch");
         assert!(

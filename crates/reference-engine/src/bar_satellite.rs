@@ -86,8 +86,8 @@ impl<L: TaskLoads> BarSatellite<L> {
         let bar = BodyState::read(&y[..BODY_STATE_LEN]);
         let sat = BodyState::read(&y[BODY_STATE_LEN..]);
         (
-            bar.linear_momentum(&self.bar) + sat.linear_momentum(&self.satellite),
-            bar.angular_momentum(&self.bar) + sat.angular_momentum(&self.satellite),
+            self.bar.linear_momentum(&bar) + self.satellite.linear_momentum(&sat),
+            self.bar.angular_momentum(&bar) + self.satellite.angular_momentum(&sat),
         )
     }
 
@@ -95,7 +95,7 @@ impl<L: TaskLoads> BarSatellite<L> {
     pub fn kinetic_energy(&self, y: &[f64]) -> f64 {
         let bar = BodyState::read(&y[..BODY_STATE_LEN]);
         let sat = BodyState::read(&y[BODY_STATE_LEN..]);
-        bar.kinetic_energy(&self.bar) + sat.kinetic_energy(&self.satellite)
+        self.bar.kinetic_energy(&bar) + self.satellite.kinetic_energy(&sat)
     }
 }
 

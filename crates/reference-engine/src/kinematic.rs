@@ -245,7 +245,7 @@ pub fn run(
                     angular_acceleration: bar_angular_acceleration,
                 },
             )?;
-            let e = (bar.point(&s.bar.wheel_centre_body) - p.shoulder_midpoint).norm();
+            let e = (bar.point_world(&s.bar.wheel_centre_body) - p.shoulder_midpoint).norm();
             (Some(p), Some(e))
         } else {
             (None, None)
@@ -292,8 +292,8 @@ impl KinematicRun {
                 };
                 task_physics::Sample {
                     t: s.t,
-                    bar: s.bar.to_task(),
-                    satellite: s.satellite.to_task(),
+                    bar: s.bar,
+                    satellite: s.satellite,
                     contact: [
                         ContactSample::from(&s.laws.left),
                         ContactSample::from(&s.laws.right),

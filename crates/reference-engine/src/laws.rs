@@ -8,18 +8,6 @@ use task_physics::{task_forces, TaskForces};
 use crate::bar_satellite::{Loads, PointForce, TaskLoads};
 use crate::rigid_body::BodyState;
 
-impl BodyState {
-    /// The same state as `task-physics` reads it (identical conventions: world-frame omega).
-    pub fn to_task(&self) -> task_physics::BodyState {
-        task_physics::BodyState {
-            position: self.position,
-            orientation: self.orientation,
-            velocity: self.velocity,
-            omega: self.omega,
-        }
-    }
-}
-
 /// The scenario's task laws with the shoulder midpoint that anchors the arm extension.
 #[derive(Clone, Debug)]
 pub struct Laws<'s> {
@@ -49,8 +37,8 @@ impl<'s> Laws<'s> {
     pub fn evaluate(&self, bar: &BodyState, satellite: &BodyState) -> TaskForces {
         task_forces(
             self.scenario,
-            &bar.to_task(),
-            &satellite.to_task(),
+            bar,
+            satellite,
             &self.shoulder_midpoint,
             &Vector3::zeros(),
         )

@@ -12,7 +12,7 @@
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Number of state entries of one body.
-pub const BODY_STATE_LEN: usize = 13;
+pub const BODY_STATE_LEN: usize = BodyState::FLAT_LEN;
 
 /// Mass and the body-frame inertia about the CoM.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,74 +23,31 @@ pub struct MassProperties {
     pub inertia_body: Matrix3<f64>,
 }
 
-/// The state of one free body, unpacked.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyState {
-    /// CoM position in the world, m.
-    pub position: Vector3<f64>,
-    /// `world_from_body`.
-    pub orientation: UnitQuaternion<f64>,
-    /// CoM velocity in the world, m/s.
-    pub velocity: Vector3<f64>,
-    /// Angular velocity in the world frame, rad/s.
-    pub omega: Vector3<f64>,
-}
+/// The state of one free body, unpacked: the task laws' state type, so both read the same numbers.
+pub use task_physics::BodyState;
 
-impl BodyState {
-    /// Reads a state from `y[0..13]`, normalising the quaternion (the integrator may drift off the
-    /// unit sphere by the local error between projections).
-    pub fn read(y: &[f64]) -> Self {
-        let q = Quaternion::new(y[3], y[4], y[5], y[6]);
-        BodyState {
-            position: Vector3::new(y[0], y[1], y[2]),
-            orientation: UnitQuaternion::from_quaternion(q),
-            velocity: Vector3::new(y[7], y[8], y[9]),
-            omega: Vector3::new(y[10], y[11], y[12]),
-        }
-    }
-
-    /// Writes the state into `y[0..13]`.
-    pub fn write(&self, y: &mut [f64]) {
-        let q = self.orientation.quaternion();
-        y[0..3].copy_from_slice(self.position.as_slice());
-        y[3] = q.w;
-        y[4] = q.i;
-        y[5] = q.j;
-        y[6] = q.k;
-        y[7..10].copy_from_slice(self.velocity.as_slice());
-        y[10..13].copy_from_slice(self.omega.as_slice());
-    }
-
-    /// World position of a body-fixed point `r_body` (from the CoM, body frame).
-    pub fn point(&self, r_body: &Vector3<f64>) -> Vector3<f64> {
-        self.position + self.orientation * r_body
-    }
-
-    /// World velocity of the material point at world position `x`.
-    pub fn point_velocity(&self, x: &Vector3<f64>) -> Vector3<f64> {
-        self.velocity + self.omega.cross(&(x - self.position))
-    }
-
-    /// World-frame inertia about the CoM, `R I_body R^T`.
-    pub fn inertia_world(&self, mp: &MassProperties) -> Matrix3<f64> {
-        let r = self.orientation.to_rotation_matrix();
-        r.matrix() * mp.inertia_body * r.matrix().transpose()
+impl MassProperties {
+    /// World-frame inertia about the CoM of the body in `state`, `R I_body R^T`.
+    pub fn inertia_world(&self, state: &BodyState) -> Matrix3<f64> {
+        let r = state.orientation.to_rotation_matrix();
+        r.matrix() * self.inertia_body * r.matrix().transpose()
     }
 
     /// Linear momentum, kg m/s.
-    pub fn linear_momentum(&self, mp: &MassProperties) -> Vector3<f64> {
-        mp.mass * self.velocity
+    pub fn linear_momentum(&self, state: &BodyState) -> Vector3<f64> {
+        self.mass * state.velocity
     }
 
     /// Angular momentum about the world origin, kg m^2/s.
-    pub fn angular_momentum(&self, mp: &MassProperties) -> Vector3<f64> {
-        self.position.cross(&(mp.mass * self.velocity)) + self.inertia_world(mp) * self.omega
+    pub fn angular_momentum(&self, state: &BodyState) -> Vector3<f64> {
+        state.position.cross(&(self.mass * state.velocity))
+            + self.inertia_world(state) * state.omega
     }
 
     /// Kinetic energy, J.
-    pub fn kinetic_energy(&self, mp: &MassProperties) -> f64 {
-        0.5 * mp.mass * self.velocity.norm_squared()
-            + 0.5 * self.omega.dot(&(self.inertia_world(mp) * self.omega))
+    pub fn kinetic_energy(&self, state: &BodyState) -> f64 {
+        0.5 * self.mass * state.velocity.norm_squared()
+            + 0.5 * state.omega.dot(&(self.inertia_world(state) * state.omega))
     }
 }
 
@@ -118,7 +75,7 @@ pub fn derivative(state: &BodyState, mp: &MassProperties, wrench: &Wrench, dy: &
     // q' = (0, omega) (x) q / 2 for a world-frame omega.
     let omega_q = Quaternion::new(0.0, w.x, w.y, w.z);
     let dq = (omega_q * q) * 0.5;
-    let inertia_w = state.inertia_world(mp);
+    let inertia_w = mp.inertia_world(state);
     let gyro = w.cross(&(inertia_w * w));
     // The inertia is symmetric positive definite (validated by the scenario), so the Cholesky
     // factorisation exists; fall back to the general inverse only to keep the function total.

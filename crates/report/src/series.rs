@@ -5,6 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::intervals::{positive_intervals, trapezoid, union, Interval};
 use crate::summary::*;
 
 /// One run, sampled. Vectors are world-frame, SI; angles in rad.
@@ -119,62 +120,6 @@ fn ryp(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 3] {
         m[(0, 2)].clamp(-1.0, 1.0).asin(),
         (-m[(0, 1)]).atan2(m[(0, 0)]),
     ]
-}
-
-/// Intervals where `s > 0`, boundaries at linearly interpolated zero crossings.
-pub fn positive_intervals(t: &[f64], s: &[f64]) -> Vec<Interval> {
-    let mut out = Vec::new();
-    let mut start: Option<f64> = None;
-    for i in 0..t.len() {
-        let on = s[i] > 0.0;
-        let crossing = |i: usize| -> f64 {
-            if i == 0 {
-                return t[0];
-            }
-            let (s0, s1) = (s[i - 1], s[i]);
-            if s1 == s0 {
-                return t[i];
-            }
-            t[i - 1] + (t[i] - t[i - 1]) * (s0 / (s0 - s1)).clamp(0.0, 1.0)
-        };
-        match (on, start) {
-            (true, None) => start = Some(crossing(i)),
-            (false, Some(t0)) => {
-                out.push(Interval {
-                    start: t0,
-                    end: crossing(i),
-                });
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(t0), Some(&t1)) = (start, t.last()) {
-        out.push(Interval { start: t0, end: t1 });
-    }
-    out
-}
-
-/// Union of two sorted interval lists.
-pub fn union(a: &[Interval], b: &[Interval]) -> Vec<Interval> {
-    let mut all: Vec<Interval> = a.iter().chain(b).copied().collect();
-    all.sort_by(|x, y| x.start.total_cmp(&y.start));
-    let mut out: Vec<Interval> = Vec::new();
-    for iv in all {
-        match out.last_mut() {
-            Some(last) if iv.start <= last.end => last.end = last.end.max(iv.end),
-            _ => out.push(iv),
-        }
-    }
-    out
-}
-
-/// Trapezoidal integral of `y(t)`.
-pub fn trapezoid(t: &[f64], y: &[f64]) -> f64 {
-    t.windows(2)
-        .zip(y.windows(2))
-        .map(|(tt, yy)| 0.5 * (tt[1] - tt[0]) * (yy[0] + yy[1]))
-        .sum()
 }
 
 fn range(v: impl Iterator<Item = f64>) -> [f64; 2] {
@@ -293,7 +238,7 @@ impl RunSeries {
 
         let left = positive_intervals(t, &self.contact_indicator_left);
         let right = positive_intervals(t, &self.contact_indicator_right);
-        let overall = union(&left, &right);
+        let overall = union(&[&left, &right]);
         let first = overall.first().map(|i| i.start);
         let last = overall.last().map(|i| i.end);
         let span = match (first, last) {

@@ -4,18 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// A closed time interval `[start, end]` in s.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Interval {
-    pub start: f64,
-    pub end: f64,
-}
-
-impl Interval {
-    pub fn duration(&self) -> f64 {
-        self.end - self.start
-    }
-}
+use crate::intervals::Interval;
 
 /// Contact bookkeeping, per v-guide and overall (either side in contact).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

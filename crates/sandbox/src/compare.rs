@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use rapier_engine::compare::{compare, Comparison};
 use rapier_engine::RapierOptions;
+use report::{compare_trajectories as compare, TorqueRow, TrajectoryComparison as Comparison};
 use scenario::Coupling;
 
 use crate::output::OutputDir;
@@ -357,14 +357,6 @@ pub fn run(args: CompareArgs) -> Result<()> {
     Ok(())
 }
 
-/// Peak |torque| of one joint (largest over its dof and over time), both engines.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct TorqueRow {
-    pub joint: String,
-    pub reference: f64,
-    pub rapier: f64,
-}
-
 /// The inverse-dynamics pass on both trajectories, peaks per joint.
 fn peak_torques(
     s: &scenario::Scenario,
@@ -373,26 +365,12 @@ fn peak_torques(
 ) -> Result<Vec<TorqueRow>> {
     let peak = |traj: &task_physics::Trajectory| -> Result<Vec<(String, f64)>> {
         let (_, h) = crate::reference::inverse_dynamics_pass(s, traj)?;
-        let limits = inverse_dynamics::StrengthLimits::paper();
-        let mut per_joint: Vec<(String, f64)> = Vec::new();
-        for p in inverse_dynamics::peaks(&h, &limits) {
-            let joint = p.dof.split('.').next().unwrap_or(&p.dof).to_string();
-            match per_joint.iter_mut().find(|(j, _)| *j == joint) {
-                Some((_, v)) => *v = v.max(p.torque.abs()),
-                None => per_joint.push((joint, p.torque.abs())),
-            }
-        }
-        Ok(per_joint)
+        Ok(report::peak_per_joint(
+            &h.dof_names,
+            h.samples.iter().map(|x| x.tau.as_slice()),
+        ))
     };
-    let (a, b) = (peak(reference)?, peak(rapier)?);
-    Ok(a.into_iter()
-        .zip(b)
-        .map(|((joint, r), (_, p))| TorqueRow {
-            joint,
-            reference: r,
-            rapier: p,
-        })
-        .collect())
+    Ok(report::torque_rows(&peak(reference)?, &peak(rapier)?))
 }
 
 /// One row of the convergence study.

@@ -5,11 +5,12 @@
 //! [`RunRow`] vectors are world-frame except `sat_omega_body`, which is in the satellite body frame
 //! (x = spin axis). SI in, degrees out only in the outcome's `*_deg*` fields. A side is in contact
 //! where its `contact_indicator` is positive; interval ends are the indicator's linearly
-//! interpolated zero crossings, so durations do not jump with the output step. The capture
+//! interpolated zero crossings (`report::intervals`), so durations do not jump with the output step. The capture
 //! criterion works on the samples themselves (seated from the first to the last seated sample).
 
 use crate::capture::{self, CaptureError, CaptureParams, SeatSample};
 use crate::case::{CaseOutcome, CaseSummary};
+use report::intervals::{positive_intervals, union, Interval};
 
 /// One output instant of a run, as every engine can provide it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -37,60 +38,6 @@ pub enum ReduceError {
     Empty,
     #[error("capture criterion: {0}")]
     Capture(#[from] CaptureError),
-}
-
-/// A closed time interval, s.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Interval {
-    pub start: f64,
-    pub end: f64,
-}
-
-/// Intervals where `s(t) > 0`, ends at linearly interpolated zero crossings; an interval still
-/// open at the end closes at the last sample.
-pub fn positive_intervals(t: &[f64], s: &[f64]) -> Vec<Interval> {
-    let cross = |i: usize| -> f64 {
-        let (s0, s1) = (s[i - 1], s[i]);
-        if s1 == s0 {
-            t[i]
-        } else {
-            t[i - 1] + (t[i] - t[i - 1]) * (s0 / (s0 - s1)).clamp(0.0, 1.0)
-        }
-    };
-    let mut out = Vec::new();
-    let mut start = None;
-    for (i, &si) in s.iter().enumerate().take(t.len()) {
-        let on = si > 0.0;
-        match (on, start) {
-            (true, None) => start = Some(if i == 0 { t[0] } else { cross(i) }),
-            (false, Some(t0)) => {
-                out.push(Interval {
-                    start: t0,
-                    end: cross(i),
-                });
-                start = None;
-            }
-            _ => {}
-        }
-    }
-    if let (Some(t0), Some(&t1)) = (start, t.last()) {
-        out.push(Interval { start: t0, end: t1 });
-    }
-    out
-}
-
-/// Union of interval lists (merging overlaps and touching ends).
-pub fn union(lists: &[&[Interval]]) -> Vec<Interval> {
-    let mut all: Vec<Interval> = lists.iter().flat_map(|l| l.iter().copied()).collect();
-    all.sort_by(|a, b| a.start.total_cmp(&b.start));
-    let mut out: Vec<Interval> = Vec::new();
-    for iv in all {
-        match out.last_mut() {
-            Some(last) if iv.start <= last.end => last.end = last.end.max(iv.end),
-            _ => out.push(iv),
-        }
-    }
-    out
 }
 
 fn norm(v: [f64; 3]) -> f64 {

@@ -7,8 +7,9 @@
 //! - [`joint`]: the passive joint torques (eq. 6 PD, eq. 7 stops).
 //! - [`bookkeeping`]: first/last touch and continuous-contact intervals.
 //! - [`initial`]: the placement of bar and satellite at t = 0.
-//! - [`task`]: all of the above at one instant from the scenario ([`task_forces`]), with the
-//!   wrenches on bar and satellite.
+//! - [`task`]: all of the above at one instant from the scenario ([`task_forces`]; on an engine's
+//!   own ring geometry, [`task_forces_on`] with a [`ContactRing`]), with the wrenches on bar and
+//!   satellite.
 //! - [`trajectory`]: the recorded run and its CSV form.
 //!
 //! Both engines call these functions with their own states, so a difference between engines is a
@@ -42,7 +43,7 @@ pub use contact::{contact_force, ContactForce};
 pub use hand::{arm_extension, counter_rotary_forces, hand_forces, normal_push, HandForces};
 pub use initial::initial_bodies;
 pub use joint::{passive_torques, pd_torque, stiffness_weights, stop_torque};
-pub use task::{task_forces, TaskForces, Wrench};
+pub use task::{task_forces, task_forces_on, ContactRing, ExactRing, TaskForces, Wrench};
 pub use trajectory::{ContactSample, HandSample, Sample, Trajectory, TrajectoryError, WriteError};
 
 #[cfg(test)]

@@ -15,8 +15,8 @@ struct PairSpring {
 
 impl TaskLoads for PairSpring {
     fn loads(&mut self, _t: f64, bar: &BodyState, sat: &BodyState, loads: &mut Loads) {
-        let xb = bar.point(&self.r_bar);
-        let xs = sat.point(&self.r_sat);
+        let xb = bar.point_world(&self.r_bar);
+        let xs = sat.point_world(&self.r_sat);
         let rel_v = bar.point_velocity(&xb) - sat.point_velocity(&xs);
         let f = -self.k * (xb - xs) - self.b * rel_v;
         loads.contact_on_bar.push(PointForce {

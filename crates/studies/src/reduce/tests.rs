@@ -66,37 +66,6 @@ fn intervals_rates_and_peaks() {
 }
 
 #[test]
-fn touching_intervals_merge_in_the_union() {
-    let a = [
-        Interval {
-            start: 0.0,
-            end: 1.0,
-        },
-        Interval {
-            start: 3.0,
-            end: 4.0,
-        },
-    ];
-    let b = [Interval {
-        start: 1.0,
-        end: 2.0,
-    }];
-    assert_eq!(
-        union(&[&a, &b]),
-        [
-            Interval {
-                start: 0.0,
-                end: 2.0
-            },
-            Interval {
-                start: 3.0,
-                end: 4.0
-            }
-        ]
-    );
-}
-
-#[test]
 fn empty_run_is_an_error() {
     assert_eq!(reduce(&[], &capture()).unwrap_err(), ReduceError::Empty);
 }

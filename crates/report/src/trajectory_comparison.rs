@@ -1,11 +1,12 @@
-//! Differences between two recorded trajectories (rapier against the reference engine).
+//! Differences between two recorded trajectories of the same scenario (one engine against
+//! another, or one engine under two settings).
 //!
 //! Pure data in, numbers out: the comparison knows only `task_physics::Trajectory`, so it needs
-//! neither engine. The second trajectory is interpolated linearly onto the first one's times.
+//! no engine. The second trajectory is interpolated linearly onto the first one's times.
 //!
 //! # Quantities
 //! - contact start and end per side: the first and last zero crossing of the penetration `d_n`
-//!   (linearly interpolated between samples), difference `b - a` in s;
+//!   ([`contact_span`]), difference `b - a` in s;
 //! - satellite final CoM velocity and angular velocity: `|x_b - x_a| / |x_a|`;
 //! - bar CoM position: RMS and maximum of `|p_b - p_a|` over time, m;
 //! - bar attitude: RMS and maximum of the rotation angle of `R_a^T R_b`, rad;
@@ -14,9 +15,11 @@
 use nalgebra::Vector3;
 use task_physics::Trajectory;
 
+use crate::intervals::{contact_span, ContactSpan};
+
 /// Why two trajectories cannot be compared.
 #[derive(Debug, thiserror::Error, PartialEq)]
-pub enum CompareError {
+pub enum TrajectoryCompareError {
     /// One trajectory has fewer than two samples.
     #[error("trajectory `{which}` has {n} samples: at least 2 needed")]
     TooShort {
@@ -35,18 +38,9 @@ pub enum CompareError {
     },
 }
 
-/// Contact start and end of one side, s (`None`: never in contact).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct ContactSpan {
-    /// First touch, s.
-    pub start: Option<f64>,
-    /// Last release (or the end of the run if still in contact), s.
-    pub end: Option<f64>,
-}
-
 /// The differences `b - a`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Comparison {
+pub struct TrajectoryComparison {
     /// Contact spans of a, per side (left, right).
     pub contact_a: [ContactSpan; 2],
     /// Contact spans of b.
@@ -75,32 +69,6 @@ pub struct Comparison {
     pub bar_attitude_max: f64,
 }
 
-fn crossing_times(t: &[f64], d: &[f64]) -> ContactSpan {
-    let mut start = None;
-    let mut end = None;
-    for i in 0..t.len() {
-        let inside = d[i] > 0.0;
-        if inside && start.is_none() {
-            start = Some(if i == 0 {
-                t[0]
-            } else {
-                let (d0, d1) = (d[i - 1], d[i]);
-                t[i - 1] + (t[i] - t[i - 1]) * (-d0) / (d1 - d0)
-            });
-        }
-        if i > 0 && d[i - 1] > 0.0 && !inside {
-            let (d0, d1) = (d[i - 1], d[i]);
-            end = Some(t[i - 1] + (t[i] - t[i - 1]) * d0 / (d0 - d1));
-        }
-    }
-    if let (Some(_), Some(&last)) = (start, d.last()) {
-        if last > 0.0 {
-            end = t.last().copied();
-        }
-    }
-    ContactSpan { start, end }
-}
-
 /// Linear interpolation of `b`'s samples at time `time` (clamped to its span).
 fn interp(
     b: &Trajectory,
@@ -119,10 +87,13 @@ fn interp(
 }
 
 /// Compares `b` against `a`.
-pub fn compare(a: &Trajectory, b: &Trajectory) -> Result<Comparison, CompareError> {
+pub fn compare_trajectories(
+    a: &Trajectory,
+    b: &Trajectory,
+) -> Result<TrajectoryComparison, TrajectoryCompareError> {
     for (which, t) in [("a", a), ("b", b)] {
         if t.samples.len() < 2 {
-            return Err(CompareError::TooShort {
+            return Err(TrajectoryCompareError::TooShort {
                 which,
                 n: t.samples.len(),
             });
@@ -133,13 +104,13 @@ pub fn compare(a: &Trajectory, b: &Trajectory) -> Result<Comparison, CompareErro
         b.samples[b.samples.len() - 1].t,
     );
     if (ea - eb).abs() > 1e-6 * ea.abs().max(1.0) {
-        return Err(CompareError::Span { a: ea, b: eb });
+        return Err(TrajectoryCompareError::Span { a: ea, b: eb });
     }
     let spans = |t: &Trajectory| {
         let times: Vec<f64> = t.samples.iter().map(|s| s.t).collect();
         [0, 1].map(|side| {
             let d: Vec<f64> = t.samples.iter().map(|s| s.contact[side].d_n).collect();
-            crossing_times(&times, &d)
+            contact_span(&times, &d)
         })
     };
     let (ca, cb) = (spans(a), spans(b));
@@ -179,7 +150,7 @@ pub fn compare(a: &Trajectory, b: &Trajectory) -> Result<Comparison, CompareErro
         max_r = max_r.max(dr);
     }
     let n = a.samples.len() as f64;
-    Ok(Comparison {
+    Ok(TrajectoryComparison {
         contact_a: ca,
         contact_b: cb,
         contact_start_diff: [
@@ -200,28 +171,4 @@ pub fn compare(a: &Trajectory, b: &Trajectory) -> Result<Comparison, CompareErro
         bar_attitude_rms: (sq_r / n).sqrt(),
         bar_attitude_max: max_r,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn crossings_are_interpolated() {
-        let t = [0.0, 1.0, 2.0, 3.0];
-        let d = [-1.0, 1.0, 1.0, -3.0];
-        let s = crossing_times(&t, &d);
-        assert_eq!(s.start, Some(0.5));
-        assert_eq!(s.end, Some(2.25));
-        let never = crossing_times(&t, &[-1.0; 4]);
-        assert_eq!(
-            never,
-            ContactSpan {
-                start: None,
-                end: None
-            }
-        );
-        let still = crossing_times(&t, &[-1.0, -1.0, 1.0, 1.0]);
-        assert_eq!(still.end, Some(3.0));
-    }
 }
