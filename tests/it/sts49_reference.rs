@@ -251,6 +251,7 @@ fn meta(s: &Scenario) -> SeriesMeta {
         scenario: "assets/sts49.json".into(),
         satellite_mass: s.satellite.mass,
         reach: s.hand.reach,
+        joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: "fixed shoulder midpoint".into(),
     }
 }

@@ -6,6 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::intervals::{positive_intervals, trapezoid, union, Interval};
+use crate::joints::JointGroups;
 use crate::summary::*;
 
 /// One run, sampled. Vectors are world-frame, SI; angles in rad.
@@ -47,6 +48,9 @@ pub struct RunSeries {
     pub torque_dof_names: Vec<String>,
     pub torques: Vec<Vec<f64>>,
     pub torque_method: String,
+    /// The joints the summary reports by role, from the scenario's joint list.
+    #[serde(default)]
+    pub joints: JointGroups,
     pub orbit: Option<OrbitSummary>,
 }
 
@@ -62,6 +66,8 @@ pub struct SeriesMeta {
     pub reach: f64,
     /// How e was obtained.
     pub arm_extension_method: String,
+    /// The joints the summary reports by role ([`JointGroups::from_astronaut`]).
+    pub joints: JointGroups,
 }
 
 impl RunSeries {
@@ -78,6 +84,7 @@ impl RunSeries {
             reach: meta.reach,
             arm_extension_method: meta.arm_extension_method.clone(),
             joint_dof_names: traj.dof_names.clone(),
+            joints: meta.joints.clone(),
             ..RunSeries::default()
         };
         let Some(first) = traj.samples.first() else {
@@ -393,21 +400,16 @@ impl RunSeries {
                     None => f64::NAN,
                 }
             };
-            let pair = |f: &dyn Fn(&str) -> f64, j: &str| Pair {
-                left: f(&format!("l_{j}")),
-                right: f(&format!("r_{j}")),
+            let pair = |f: &dyn Fn(&str) -> f64, dofs: &[String; 2]| Pair {
+                left: f(&dofs[0]),
+                right: f(&dofs[1]),
             };
             let init = |name: &str| pair_at(name, 0);
-            let fig3 = [
-                "shoulder.pitch",
-                "elbow.pitch",
-                "elbow.angle",
-                "wrist.pitch",
-            ];
+            let g = &self.joints;
             let mut max_dev = 0.0;
             let mut max_dof = String::from("none");
             for (k, name) in self.joint_dof_names.iter().enumerate() {
-                if fig3.iter().any(|f| name.ends_with(f)) {
+                if g.fig3_dofs().any(|f| f == name) {
                     continue;
                 }
                 for row in &self.joint_angles {
@@ -418,19 +420,14 @@ impl RunSeries {
                     }
                 }
             }
-            let elbow = if idx("l_elbow.pitch").is_some() {
-                "elbow.pitch"
-            } else {
-                "elbow.angle"
-            };
             Some(JointSummary {
-                initial_shoulder_pitch: pair(&init, "shoulder.pitch"),
-                initial_elbow: pair(&init, elbow),
-                initial_wrist_pitch: pair(&init, "wrist.pitch"),
+                initial_shoulder_pitch: pair(&init, &g.shoulder_pitch),
+                initial_elbow: pair(&init, &g.elbow_pitch),
+                initial_wrist_pitch: pair(&init, &g.wrist_pitch),
                 settled_window: window,
-                settled_shoulder_pitch: pair(&settled, "shoulder.pitch"),
-                settled_elbow: pair(&settled, elbow),
-                settled_wrist_pitch: pair(&settled, "wrist.pitch"),
+                settled_shoulder_pitch: pair(&settled, &g.shoulder_pitch),
+                settled_elbow: pair(&settled, &g.elbow_pitch),
+                settled_wrist_pitch: pair(&settled, &g.wrist_pitch),
                 max_other_deviation: max_dev,
                 max_other_deviation_dof: max_dof,
                 max_ik_residual: self.ik_residual.iter().copied().fold(0.0, f64::max),
@@ -446,26 +443,24 @@ impl RunSeries {
                 .enumerate()
                 .map(|(k, name)| peak(name, t, self.torques.iter().map(|r| r[k])))
                 .collect();
-            let of = |prefix: &str| largest(peaks.iter().filter(|p| p.dof.starts_with(prefix)));
-            let upper = [
-                "sacroiliac",
-                "l_shoulder",
-                "l_elbow",
-                "l_wrist",
-                "r_shoulder",
-                "r_elbow",
-                "r_wrist",
-            ];
-            Some(TorqueSummary {
-                left_ankle: of("l_ankle"),
-                left_knee: of("l_knee"),
-                left_hip: of("l_hip"),
-                left_shoulder: of("l_shoulder"),
-                upper_body: largest(
+            let g = &self.joints;
+            let of = |joint: &str| {
+                largest(
                     peaks
                         .iter()
-                        .filter(|p| upper.iter().any(|u| p.dof.starts_with(u))),
-                ),
+                        .filter(|p| JointGroups::is_dof_of(&p.dof, joint)),
+                )
+            };
+            Some(TorqueSummary {
+                left_ankle: of(&g.left_ankle),
+                left_knee: of(&g.left_knee),
+                left_hip: of(&g.left_hip),
+                left_shoulder: of(&g.left_shoulder),
+                upper_body: largest(peaks.iter().filter(|p| {
+                    g.upper_body
+                        .iter()
+                        .any(|u| JointGroups::is_dof_of(&p.dof, u))
+                })),
                 overall: largest(peaks.iter()),
                 peaks,
                 method: self.torque_method.clone(),

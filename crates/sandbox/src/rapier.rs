@@ -60,6 +60,7 @@ pub fn series(s: &Scenario, origin: &str, run: &RapierRun) -> RunSeries {
         scenario: origin.into(),
         satellite_mass: s.satellite.mass,
         reach: s.hand.reach,
+        joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: e_method(&run.options).into(),
     };
     let mut r = RunSeries::from_trajectory(&run.trajectory, &meta);

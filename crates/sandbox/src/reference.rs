@@ -120,6 +120,7 @@ fn simulate_dynamic(
         scenario: origin.into(),
         satellite_mass: s.satellite.mass,
         reach: s.hand.reach,
+        joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: "shoulder midpoint of the dynamic posture".into(),
     };
     let mut series = RunSeries::from_trajectory(&traj, &meta);
@@ -182,6 +183,7 @@ fn meta(s: &Scenario, origin: &str) -> SeriesMeta {
         scenario: origin.into(),
         satellite_mass: s.satellite.mass,
         reach: s.hand.reach,
+        joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: E_METHOD.into(),
     }
 }
