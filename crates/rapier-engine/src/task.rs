@@ -60,14 +60,6 @@ pub struct ParryRing {
     pub gate: [bool; 2],
 }
 
-impl ParryRing {
-    /// The exact circle, both sides free to touch.
-    pub const EXACT: ParryRing = ParryRing {
-        radius: [None, None],
-        gate: [true, true],
-    };
-}
-
 fn side_index(side: Side) -> usize {
     usize::from(side == Side::Right)
 }

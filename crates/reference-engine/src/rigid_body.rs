@@ -106,7 +106,8 @@ pub fn normalize_quaternion(y: &mut [f64]) -> bool {
     }
 }
 
-/// Roll, yaw, pitch (rad) of a rotation `R = Rx(roll) Ry(yaw) Rz(pitch)` (MODEL.md's convention).
+/// Roll, yaw, pitch (rad) of a rotation `R = Rx(roll) Ry(yaw) Rz(pitch)` (the convention of
+/// docs/model.md).
 ///
 /// With `R = Rx(a) Ry(b) Rz(c)`: `R[0][2] = sin b`, `R[1][2] = -sin a cos b`, `R[2][2] = cos a cos b`,
 /// `R[0][1] = -cos b sin c`, `R[0][0] = cos b cos c`.

@@ -1,5 +1,5 @@
 //! The published-results table: every entry of `published.json` beside our value, the difference and,
-//! where the paper contradicts itself, a note that says how (MODEL.md "Reporting").
+//! where the paper contradicts itself, a note that says how (docs/model.md "Reporting").
 
 use serde::{Deserialize, Serialize};
 

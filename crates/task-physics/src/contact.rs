@@ -1,4 +1,5 @@
-//! The v-guide / ring contact law (paper eqs. 1-3 with MODEL.md's "Contact law"), one side at a time.
+//! The v-guide / ring contact law (paper eqs. 1-3, "Contact law" in docs/model.md), one side at
+//! a time.
 //!
 //! # Geometry
 //! The ring is the circle of radius `r_s` about `centre` in the plane normal to `n` (world, unit,
@@ -20,7 +21,7 @@
 //! - Normal, eq. 2, unilateral: `F_n = max(0, K_n d_n + B_n d_n')` along `+n` while `d_n > 0`,
 //!   else 0 (the damper can not pull: the satellite can drift away, which is how contact is lost).
 //!   With `normal_gate = CaptureRange` contact also requires `|d_r| <= capture_range`; the default
-//!   (`Ungated`, MODEL.md) has no radial condition.
+//!   (`Ungated`, docs/model.md) has no radial condition.
 //! - Radial, eq. 2: `-(K_r d_r + B_r d_r') r`, only while `d_n > 0` and `|d_r| <= capture_range`
 //!   (beyond it the ring lip has left the v-guide).
 //! - Tangential, eq. 3: `f_t t` with `f_t = -mu F_n v_t / max(|v_t|, v_reg)`: Coulomb friction

@@ -1,4 +1,4 @@
-//! The initial placement of bar and satellite (MODEL.md "Initial state"), shared by both engines so
+//! The initial placement of bar and satellite (docs/model.md "Initial state"), shared by both engines so
 //! they start from the same bits.
 
 use crate::body::BodyState;

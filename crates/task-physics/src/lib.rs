@@ -1,6 +1,6 @@
 //! The laws of the STS-49 capture task, as pure functions of states, shared by every engine.
 //!
-//! - [`contact`]: the v-guide / ring contact law (eqs. 1-3 with MODEL.md's nearest ring point,
+//! - [`contact`]: the v-guide / ring contact law (eqs. 1-3 with docs/model.md's nearest ring point,
 //!   unilateral normal, capture range and friction regularisation).
 //! - [`hand`]: the arm extension e and its rate, the normal push (eq. 4) and the counter-rotary
 //!   tangential hand forces (eq. 5).
@@ -16,7 +16,7 @@
 //! difference of integration, never of the task's physics.
 //!
 //! # Conventions
-//! - SI throughout (m, kg, s, N, rad); frames of MODEL.md: world origin at the left ankle, X toward
+//! - SI throughout (m, kg, s, N, rad); frames of docs/model.md: world origin at the left ankle, X toward
 //!   the satellite, Y up, Z to the astronaut's right.
 //! - Body states ([`BodyState`]) are world-frame: CoM position, body-to-world quaternion, CoM
 //!   velocity and angular velocity in world coordinates.
