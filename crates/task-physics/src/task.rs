@@ -182,3 +182,6 @@ pub fn task_forces_on(
     );
     TaskForces { left, right, hand }
 }
+
+#[cfg(test)]
+mod tests;
