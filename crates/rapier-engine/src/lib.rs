@@ -1,6 +1,5 @@
 #![doc = include_str!("../README.md")]
 pub mod astronaut;
-pub mod compare;
 pub mod convert;
 pub mod error;
 pub mod ik;

@@ -15,7 +15,7 @@ pub use contact::{contact_force, ContactForce};
 pub use hand::{arm_extension, counter_rotary_forces, hand_forces, normal_push, HandForces};
 pub use initial::initial_bodies;
 pub use joint::{passive_torques, pd_torque, stiffness_weights, stop_torque};
-pub use task::{task_forces, TaskForces, Wrench};
+pub use task::{task_forces, task_forces_on, ContactRing, ExactRing, TaskForces, Wrench};
 pub use trajectory::{ContactSample, HandSample, Sample, Trajectory, TrajectoryError, WriteError};
 
 #[cfg(test)]
