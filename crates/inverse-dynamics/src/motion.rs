@@ -6,8 +6,8 @@
 //! `r_wrist.pitch`), angles in degrees as the paper reports them; optionally followed by the 31
 //! `qd.<dof>` columns (deg/s) and then the 31 `qdd.<dof>` columns (deg/s^2). Missing rates are
 //! differentiated from the angles, missing accelerations from the rates, by [`differentiate`] (uniform
-//! time step required). Lines that are empty or start with `#` are skipped. A motion CSV carries no palm
-//! loads.
+//! time step required). Lines that are empty or start with `#` are skipped (they still count in the
+//! line numbers of errors); fields may be quoted. A motion CSV carries no palm loads.
 
 use nalgebra::{DVector, Vector3};
 use task_physics::trajectory::Trajectory;
@@ -132,16 +132,69 @@ pub fn differentiate(t: &[f64], x: &[DVector<f64>]) -> Result<Derivatives, Motio
     Ok((xd, xdd))
 }
 
+/// The records of a motion CSV with the 1-based line each starts on: fields trimmed, blank lines
+/// and lines starting with `#` (after any indentation) skipped.
+fn records(
+    text: &str,
+) -> impl Iterator<Item = Result<(usize, csv::StringRecord), MotionError>> + '_ {
+    // Physical line numbers from byte offsets: the csv crate's own count runs ahead of blank lines.
+    let mut lines = LineCounter {
+        text,
+        offset: 0,
+        line: 1,
+    };
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes())
+        .into_records()
+        .filter_map(move |r| match r {
+            Ok(rec) if rec.len() == 1 && rec[0].is_empty() => None,
+            Ok(rec) if rec.get(0).is_some_and(|c| c.starts_with('#')) => None,
+            Ok(rec) => Some(Ok((lines.line_of(rec.position()), rec))),
+            Err(e) => Some(Err(MotionError::Cell {
+                line: lines.line_of(e.position()),
+                column: String::new(),
+                problem: e.to_string(),
+            })),
+        })
+}
+
+/// The 1-based line of increasing byte offsets into `text`, counted incrementally.
+struct LineCounter<'a> {
+    text: &'a str,
+    offset: usize,
+    line: usize,
+}
+
+impl LineCounter<'_> {
+    fn line_of(&mut self, pos: Option<&csv::Position>) -> usize {
+        let Some(byte) = pos.map(|p| p.byte() as usize) else {
+            return self.line;
+        };
+        // A record's position is where the previous one ended: step over the blank lines between.
+        let bytes = self.text.as_bytes();
+        let mut byte = byte.min(bytes.len());
+        while byte < bytes.len() && matches!(bytes[byte], b'\n' | b'\r') {
+            byte += 1;
+        }
+        if byte > self.offset {
+            let seen = &bytes[self.offset..byte];
+            self.line += seen.iter().filter(|&&b| b == b'\n').count();
+            self.offset = byte;
+        }
+        self.line
+    }
+}
+
 /// Parse a motion CSV (see the module docs). `dof_names` are the 31 coordinate names.
 pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, MotionError> {
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let (_, header) = lines
+    let mut records = records(text);
+    let (_, header) = records
         .next()
-        .ok_or_else(|| MotionError::Time("empty motion csv".into()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        .ok_or_else(|| MotionError::Time("empty motion csv".into()))??;
+    let cols: Vec<&str> = header.iter().collect();
     let n = dof_names.len();
     let has_qd = cols.len() > 2 * n;
     let has_qdd = cols.len() == 1 + 3 * n;
@@ -168,11 +221,11 @@ pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, Moti
     let deg = std::f64::consts::PI / 180.0;
     let mut t = Vec::new();
     let (mut q, mut qd, mut qdd) = (Vec::new(), Vec::new(), Vec::new());
-    for (idx, line) in lines {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+    for record in records {
+        let (line, cells) = record?;
         if cells.len() != cols.len() {
             return Err(MotionError::Cell {
-                line: idx + 1,
+                line,
                 column: expected[cells.len().min(cols.len() - 1)].clone(),
                 problem: format!("{} cells, header has {}", cells.len(), cols.len()),
             });
@@ -180,13 +233,13 @@ pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, Moti
         let mut row = Vec::with_capacity(cells.len());
         for (k, c) in cells.iter().enumerate() {
             let v: f64 = c.parse().map_err(|_| MotionError::Cell {
-                line: idx + 1,
+                line,
                 column: expected[k].clone(),
                 problem: format!("`{c}` is not a number"),
             })?;
             if !v.is_finite() {
                 return Err(MotionError::Cell {
-                    line: idx + 1,
+                    line,
                     column: expected[k].clone(),
                     problem: format!("`{c}` is not finite"),
                 });
@@ -196,7 +249,7 @@ pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, Moti
         if let Some(&prev) = t.last() {
             if row[0] <= prev {
                 return Err(MotionError::Cell {
-                    line: idx + 1,
+                    line,
                     column: "t".into(),
                     problem: format!("time {} s does not increase (previous {} s)", row[0], prev),
                 });

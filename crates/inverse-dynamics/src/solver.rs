@@ -204,7 +204,7 @@ impl TorqueHistory {
     /// CSV: `t`, `tau.<dof>` (N m) for every dof, then the right- and left-boot reaction wrenches
     /// `right_boot.mx, my, mz, fx, fy, fz`, `left_boot.*` (world axes; N m about each ankle centre, N).
     /// Shortest round-trip number formatting.
-    pub fn write_csv(&self, mut out: impl std::io::Write) -> std::io::Result<()> {
+    pub fn write_csv(&self, out: impl std::io::Write) -> std::io::Result<()> {
         let mut header = vec!["t".to_string()];
         header.extend(self.dof_names.iter().map(|d| format!("tau.{d}")));
         for b in ["right_boot", "left_boot"] {
@@ -212,15 +212,17 @@ impl TorqueHistory {
                 header.push(format!("{b}.{c}"));
             }
         }
-        writeln!(out, "{}", header.join(","))?;
+        let mut csv = csv::Writer::from_writer(out);
+        csv.write_record(&header).map_err(std::io::Error::from)?;
         for s in &self.samples {
             let mut row = vec![format!("{:?}", s.t)];
             row.extend(s.tau.iter().map(|x| format!("{x:?}")));
             for w in [&s.right_boot, &s.left_boot] {
                 row.extend(w.to_vector().iter().map(|x| format!("{x:?}")));
             }
-            writeln!(out, "{}", row.join(","))?;
+            csv.write_record(&row).map_err(std::io::Error::from)?;
         }
+        csv.flush()?;
         Ok(())
     }
 }

@@ -227,6 +227,66 @@ fn motion_csv_errors_name_the_column() {
 }
 
 #[test]
+fn motion_csv_skips_comments_and_blank_lines_and_counts_them() {
+    let scn = scenario();
+    let names = scn.astronaut.dof_names();
+    let zeros = vec!["0"; names.len()].join(",");
+    let mut bad = vec!["0"; names.len()];
+    bad[30] = "1e999";
+    let text = format!(
+        "# angles in degrees\n\nt,{}\n  # an indented comment\n0,{zeros}\n\n0.1,{}\n",
+        names.join(","),
+        bad.join(",")
+    );
+    let err = parse_motion_csv(&text, &names).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "motion csv line 7, column `r_wrist.pitch`: `1e999` is not finite"
+    );
+    let text = format!("t,{}\n0,{zeros}\n0.1,0,0\n", names.join(","));
+    let err = parse_motion_csv(&text, &names).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "motion csv line 3, column `l_ankle.pitch`: 3 cells, header has 32"
+    );
+}
+
+#[test]
+fn torque_csv_quotes_names_with_commas() {
+    let scn = scenario();
+    let names = scn.astronaut.dof_names();
+    let q0 = scn.astronaut.initial_coordinates();
+    let mut text = format!("t,{}\n", names.join(","));
+    for k in 0..5 {
+        let row: Vec<String> = q0.iter().map(|x| format!("{}", x.to_degrees())).collect();
+        text.push_str(&format!("{},{}\n", 0.01 * k as f64, row.join(",")));
+    }
+    let motion = parse_motion_csv(&text, &names).unwrap();
+    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut h = id.run(&motion, Mode::OpenTree).unwrap();
+    h.dof_names[0] = "left \"ankle\", roll".into();
+    let mut buf = Vec::new();
+    h.write_csv(&mut buf).unwrap();
+    let out = String::from_utf8(buf).unwrap();
+    assert!(
+        out.starts_with("t,\"tau.left \"\"ankle\"\", roll\",tau.l_ankle.yaw,"),
+        "{out}"
+    );
+    let mut reader = csv::Reader::from_reader(out.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    assert_eq!(header.len(), 1 + 31 + 12);
+    assert_eq!(&header[1], "tau.left \"ankle\", roll");
+    let rows: Vec<csv::StringRecord> = reader.records().collect::<Result<_, _>>().unwrap();
+    assert_eq!(rows.len(), 5);
+    for (row, s) in rows.iter().zip(&h.samples) {
+        assert_eq!(row[0].parse::<f64>().unwrap().to_bits(), s.t.to_bits());
+        for (cell, tau) in row.iter().skip(1).zip(s.tau.iter()) {
+            assert_eq!(cell.parse::<f64>().unwrap().to_bits(), tau.to_bits());
+        }
+    }
+}
+
+#[test]
 fn motion_csv_in_degrees_round_trips_through_the_solver() {
     // A constant posture in degrees: rates and accelerations differentiate to zero, so the open-tree
     // torques vanish and the angles are read in radians.

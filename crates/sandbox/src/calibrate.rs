@@ -185,7 +185,7 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
              the satellite at 0.8 s'); MODEL.md 'Initial state'"
         )),
     )?;
-    std::fs::write(&args.scenario, &text_gap_doc).with_context(|| format!("writing {origin}"))?;
+    crate::atomic::write(&args.scenario, text_gap_doc.as_bytes())?;
     println!("wrote initial.gap = {gap:.6} m into {origin}");
     let (mut calibrated, _) = with_value(&text_gap, path.as_str(), value, &origin)?;
     calibrated = scenario::set_value(
@@ -198,8 +198,7 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
     )
     .or_else(|_| -> Result<String> { Ok(calibrated.clone()) })?;
     let _ = Scenario::from_json_str(&calibrated, &args.calibrated.display().to_string())?;
-    std::fs::write(&args.calibrated, &calibrated)
-        .with_context(|| format!("writing {}", args.calibrated.display()))?;
+    crate::atomic::write(&args.calibrated, calibrated.as_bytes())?;
     println!(
         "wrote the calibrated variant to {}",
         args.calibrated.display()

@@ -37,7 +37,7 @@ pub fn run(args: ExportArgs) -> Result<()> {
     };
     match args.out {
         Some(path) => {
-            std::fs::write(&path, &text).with_context(|| format!("writing {}", path.display()))?;
+            crate::atomic::write(&path, text.as_bytes())?;
             eprintln!("wrote {}", path.display());
         }
         None => std::io::stdout()

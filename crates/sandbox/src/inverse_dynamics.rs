@@ -53,7 +53,7 @@ pub fn run(args: InverseDynamicsArgs) -> Result<()> {
     let mut csv = Vec::new();
     history.write_csv(&mut csv)?;
     match &args.out {
-        Some(p) => std::fs::write(p, &csv).with_context(|| format!("writing {}", p.display()))?,
+        Some(p) => crate::atomic::write(p, &csv)?,
         None => std::io::stdout()
             .write_all(&csv)
             .context("writing to stdout")?,

@@ -5,6 +5,7 @@
 
 use clap::{Parser, Subcommand};
 
+mod atomic;
 mod calibrate;
 mod compare;
 mod export;
@@ -13,6 +14,7 @@ mod inverse_dynamics;
 mod output;
 mod plots;
 mod plots_sts49;
+mod progress;
 mod rapier;
 mod recommendations;
 mod reference;

@@ -1,8 +1,8 @@
-//! The output directory: every file is written to a temporary name and renamed into place, so a
-//! failed run never leaves a half-written file behind.
+//! The output directory: every file is written atomically ([`crate::atomic`]), so a failed run
+//! never leaves a half-written file behind.
 
 use std::fs;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
@@ -26,27 +26,14 @@ impl OutputDir {
         &self.dir
     }
 
-    /// Writes `name` through `fill`, atomically (temporary file, then rename).
+    /// Writes `name` through `fill`, atomically (see [`crate::atomic`]).
     pub fn write_with(
         &self,
         name: &str,
         fill: impl FnOnce(&mut dyn Write) -> Result<()>,
     ) -> Result<PathBuf> {
         let target = self.dir.join(name);
-        let tmp = self.dir.join(format!(".{name}.partial"));
-        let result = (|| -> Result<()> {
-            let file =
-                fs::File::create(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-            let mut w = BufWriter::new(file);
-            fill(&mut w)?;
-            w.flush()?;
-            Ok(())
-        })();
-        if let Err(e) = result {
-            let _ = fs::remove_file(&tmp);
-            return Err(e.context(format!("writing {}", target.display())));
-        }
-        fs::rename(&tmp, &target).with_context(|| format!("renaming into {}", target.display()))?;
+        crate::atomic::write_with(&target, fill)?;
         Ok(target)
     }
 

@@ -8,7 +8,8 @@ use rayon::prelude::*;
 use studies::recommend::RawRecommendations;
 use studies::CaptureParams;
 
-use crate::sweep::{capture_assumptions, write_atomic};
+use crate::atomic;
+use crate::sweep::capture_assumptions;
 use crate::sweep_engine::{self, EngineSetup};
 
 #[derive(clap::Args)]
@@ -92,7 +93,7 @@ pub fn run(args: RecommendationsArgs) -> Result<()> {
          together, has no measurable effect in a simulation and is not reproduced.)\n",
     );
     if let Some(out) = &args.out {
-        write_atomic(out, report.as_bytes())?;
+        atomic::write(out, report.as_bytes())?;
     }
     // A closed stdout (`| head`) is not an error: the report file is written already.
     let _ = std::io::Write::write_all(&mut std::io::stdout().lock(), report.as_bytes());

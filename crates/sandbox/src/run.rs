@@ -9,7 +9,6 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressStyle};
 use report::{BudgetConstants, Published, RunSeries};
 use scenario::{Coupling, Scenario};
 
@@ -224,17 +223,6 @@ impl EngineKind {
     }
 }
 
-fn progress_bar(duration: f64) -> ProgressBar {
-    let steps = (duration * 100.0).round().max(1.0) as u64;
-    let pb = ProgressBar::new(steps);
-    pb.set_style(
-        ProgressStyle::with_template("{spinner} simulating [{bar:40}] {msg} ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    pb
-}
-
 /// Writes to stdout; a closed pipe (`sandbox | head`) is not an error.
 fn emit(text: &str) -> Result<()> {
     use std::io::Write;
@@ -260,7 +248,9 @@ pub fn run(args: RunArgs) -> Result<()> {
         posture: true,
         stop_at: None,
     };
-    let pb = progress_bar(s.sim.duration);
+    // One step per hundredth of a simulated second.
+    let steps = (s.sim.duration * 100.0).round().max(1.0) as u64;
+    let pb = crate::progress::bar(steps, crate::progress::SIMULATION, false);
     let duration = s.sim.duration;
     let mut progress = |t: f64| {
         pb.set_position((t * 100.0).round() as u64);

@@ -3,18 +3,18 @@
 //! files, the terminal and the wiring of the engines.
 
 use std::fs::{self, OpenOptions};
-use std::io::{IsTerminal, Read, Write};
+use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use studies::results::{self, ParsedResults};
 use studies::{sensitivity as sens, table, CaptureParams, CaseRecord, CaseSpec, Shard, Study};
 
 use crate::sweep_engine::{self, EngineSetup};
 use crate::sweep_plots;
+use crate::{atomic, progress};
 
 #[derive(clap::Args)]
 pub struct SweepArgs {
@@ -99,15 +99,6 @@ fn read(path: &Path) -> Result<String> {
     fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))
 }
 
-/// Write a file whole: to a temporary sibling, then renamed over the target, so a kill never
-/// leaves a half-written table.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("tmp-write");
-    fs::write(&tmp, bytes).with_context(|| format!("cannot write {}", tmp.display()))?;
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename to {}", path.display()))?;
-    Ok(())
-}
-
 fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut b = rayon::ThreadPoolBuilder::new();
     if let Some(n) = threads {
@@ -117,21 +108,6 @@ fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
         b = b.num_threads(n);
     }
     b.build().context("cannot start the worker threads")
-}
-
-fn progress(len: usize, quiet: bool) -> ProgressBar {
-    let bar = ProgressBar::new(len as u64);
-    if quiet || !std::io::stderr().is_terminal() {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{wide_bar}] {pos}/{len} cases  {per_sec}  ETA {eta}  {msg}",
-        )
-        .expect("a valid progress template")
-        .progress_chars("=> "),
-    );
-    bar
 }
 
 /// A loaded study: the study, where it lives, the scenario text and the capture criterion.
@@ -249,7 +225,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     );
 
     let pool = pool(args.threads)?;
-    let bar = progress(plan.todo.len(), args.quiet);
+    let bar = progress::bar(plan.todo.len() as u64, progress::CASES, args.quiet);
     let started = Instant::now();
     let stats = pool
         .install(|| {
@@ -277,7 +253,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     // Finalise: sorted by case id, so the file's bytes do not depend on scheduling or resumes.
     let text = read(&file_path)?;
     let records = results::parse(&text)?.records;
-    write_atomic(&file_path, results::to_jsonl(&records).as_bytes())?;
+    atomic::write(&file_path, results::to_jsonl(&records).as_bytes())?;
     drop(file);
     if args.shard.is_some() {
         eprintln!(
@@ -310,7 +286,7 @@ fn write_outputs(
     let order = param_order(&loaded.study);
     let mut sorted = records.to_vec();
     sorted.sort_by_key(|r| r.case);
-    write_atomic(
+    atomic::write(
         &out.join("results.csv"),
         table::to_csv(&sorted, &order).as_bytes(),
     )?;
@@ -325,7 +301,7 @@ fn write_outputs(
     best.push_str(&capture_assumptions(&loaded.capture));
     best.push('\n');
     best.push_str(&table::best_summary(&sorted, &order, top));
-    write_atomic(&out.join("best.txt"), best.as_bytes())?;
+    atomic::write(&out.join("best.txt"), best.as_bytes())?;
     // Tables are on disk already: a closed pipe (`| head`) must not turn into a panic.
     let _ = write!(std::io::stdout().lock(), "{best}");
     let threshold = sweep_engine::suit_threshold(&loaded.scenario_path)?;
@@ -374,7 +350,7 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let path = args.out.join("results.jsonl");
     let Some(study_path) = &args.study else {
-        write_atomic(&path, results::to_jsonl(&merged).as_bytes())?;
+        atomic::write(&path, results::to_jsonl(&merged).as_bytes())?;
         out!(
             "merged {} records from {} files into {}",
             merged.len(),
@@ -386,7 +362,7 @@ pub fn merge(args: MergeArgs) -> Result<()> {
     let loaded = load_study(study_path)?;
     let all = loaded.study.cases();
     results::plan_resume(&all, &all, &merged).context("merged records vs the study")?;
-    write_atomic(&path, results::to_jsonl(&merged).as_bytes())?;
+    atomic::write(&path, results::to_jsonl(&merged).as_bytes())?;
     let missing = all.len() - merged.len();
     out!(
         "merged {} records from {} files into {} ({} of {} cases{})",
@@ -455,7 +431,7 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
     let runner = sweep_engine::runner(&setup);
     let plan = sens::plan(&scalars, args.rel_step);
     let pool = pool(args.threads)?;
-    let bar = progress(plan.cases.len(), false);
+    let bar = progress::bar(plan.cases.len() as u64, progress::CASES, false);
     let started = Instant::now();
     let records: Vec<CaseRecord> = pool.install(|| {
         plan.cases
@@ -483,7 +459,16 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
         plan.skipped.join(", ")
     );
     let base = records[0].outcome.as_ref().expect("checked above");
-    let mut csv = String::from("outcome,rank,path,base_value,step,normalised_sensitivity,note\n");
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    csv.write_record([
+        "outcome",
+        "rank",
+        "path",
+        "base_value",
+        "step",
+        "normalised_sensitivity",
+        "note",
+    ])?;
     for (out, rows) in &table {
         out!(
             "\n{out} (base {:.6}): top {} of {}",
@@ -510,21 +495,21 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
                         .unwrap_or_else(|| r.note.clone().unwrap_or_default())
                 );
             }
-            csv.push_str(&format!(
-                "{out},{},{},{},{},{},{}\n",
-                i + 1,
-                r.path,
-                r.base,
-                r.step,
+            csv.write_record([
+                out.to_string(),
+                (i + 1).to_string(),
+                r.path.clone(),
+                r.base.to_string(),
+                r.step.to_string(),
                 r.normalised.map(|s| s.to_string()).unwrap_or_default(),
-                r.note.as_deref().unwrap_or("").replace(',', ";")
-            ));
+                r.note.clone().unwrap_or_default(),
+            ])?;
         }
     }
     fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let path = args.out.join("sensitivity.csv");
-    write_atomic(&path, csv.as_bytes())?;
+    atomic::write(&path, &csv.into_inner()?)?;
     out!("\nwrote {}", path.display());
     Ok(())
 }

@@ -44,23 +44,17 @@ impl CaseOutcome {
     }
 }
 
-fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
 /// The CSV table: `case`, the swept parameters in `param_order`, every outcome column, `error`.
-/// Numbers are written in Rust's shortest round-trip form; absent values are empty.
+/// Numbers are written in Rust's shortest round-trip form; absent values are empty. Fields that hold
+/// a comma, a quote or a line break (parameter paths, error messages) are quoted.
 pub fn to_csv(records: &[CaseRecord], param_order: &[String]) -> String {
-    let mut out = String::new();
+    let mut csv = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = vec!["case".into()];
-    header.extend(param_order.iter().map(|p| csv_field(p)));
+    header.extend(param_order.iter().cloned());
     header.extend(outcome_columns().iter().map(|c| c.to_string()));
-    out.push_str(&header.join(","));
-    out.push('\n');
+    // Every record below has the header's length and the sink is memory, so no write can fail.
+    const IN_MEMORY: &str = "writing a csv record to memory";
+    csv.write_record(&header).expect(IN_MEMORY);
     let metric_cols = CaseOutcome::columns_template();
     for r in records {
         let mut row = vec![r.case.to_string()];
@@ -71,11 +65,11 @@ pub fn to_csv(records: &[CaseRecord], param_order: &[String]) -> String {
             let v = r.outcome.as_ref().and_then(|o| o.metric(c));
             row.push(v.map(|v| v.to_string()).unwrap_or_default());
         }
-        row.push(csv_field(r.error.as_deref().unwrap_or("")));
-        out.push_str(&row.join(","));
-        out.push('\n');
+        row.push(r.error.clone().unwrap_or_default());
+        csv.write_record(&row).expect(IN_MEMORY);
     }
-    out
+    let bytes = csv.into_inner().expect(IN_MEMORY);
+    String::from_utf8(bytes).expect("csv of utf-8 fields is utf-8")
 }
 
 /// Order for "best": captured first, then the longest continuous seat, then the least angle
@@ -212,3 +206,6 @@ pub fn best_summary(records: &[CaseRecord], param_order: &[String], top: usize) 
     }
     s
 }
+
+#[cfg(test)]
+mod tests;

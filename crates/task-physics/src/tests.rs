@@ -488,6 +488,49 @@ fn trajectory_csv_errors_name_line_and_column() {
     );
 }
 
+#[test]
+fn trajectory_csv_quotes_names_with_commas_and_quotes() {
+    let mut traj = sample_trajectory();
+    traj.dof_names[0] = "l_ankle,roll".into();
+    traj.dof_names[1] = "say \"pitch\"".into();
+    let mut buf = Vec::new();
+    traj.write_csv(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.contains(",\"q.l_ankle,roll\",\"q.say \"\"pitch\"\"\",q.l_ankle.pitch,"),
+        "{header}"
+    );
+    assert!(header.contains(",\"qdd.l_ankle,roll\","), "{header}");
+    let back = Trajectory::read_csv(&text).unwrap();
+    assert_eq!(back.dof_names, traj.dof_names);
+    assert_eq!(back, traj);
+}
+
+#[test]
+fn trajectory_csv_row_errors_count_physical_lines() {
+    let traj = sample_trajectory();
+    let mut buf = Vec::new();
+    traj.write_csv(&mut buf).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    // A blank line is skipped but still counted, so the short row below is on line 4.
+    lines.insert(1, String::new());
+    let short: Vec<&str> = lines[3].split(',').take(40).collect();
+    lines[3] = short.join(",");
+    let err = Trajectory::read_csv(&lines.join("\n")).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "trajectory csv line 4, column `right.d_n`: expected 159 fields, found 40"
+    );
+    // Quoted numbers are numbers.
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let mut fields: Vec<String> = lines[1].split(',').map(String::from).collect();
+    fields[0] = format!("\"{}\"", fields[0]);
+    lines[1] = fields.join(",");
+    assert_eq!(Trajectory::read_csv(&lines.join("\n")).unwrap(), traj);
+}
+
 /// Time derivatives of two `Free` bodies: (velocity, omega, force, torque), world.
 type Rates = [(Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>); 2];
 

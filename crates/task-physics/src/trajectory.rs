@@ -17,12 +17,15 @@
 //!    scenario's coordinate order), then `qd.{dof}`, then `qdd.{dof}`.
 //!
 //! Numbers are written with Rust's shortest round-trip formatting, so `read_csv(write_csv(x)) == x`
-//! bit for bit.
+//! bit for bit. Records are written and read by the `csv` crate: a field holding a comma, a quote or
+//! a line break (a coordinate name, say) is quoted; blank lines are skipped, and reader errors name
+//! the physical line and the column.
 
 use crate::body::BodyState;
 use crate::contact::ContactForce;
 use crate::hand::HandForces;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::fmt::Write as _;
 use std::io::Write;
 use thiserror::Error;
 
@@ -180,6 +183,61 @@ pub enum WriteError {
     Io(#[from] std::io::Error),
 }
 
+/// The records of a CSV text with the 1-based line each starts on; fields are trimmed and blank
+/// lines skipped.
+fn records(
+    text: &str,
+) -> impl Iterator<Item = Result<(usize, csv::StringRecord), TrajectoryError>> + '_ {
+    // Physical line numbers from byte offsets: the csv crate's own count runs ahead of blank lines.
+    let mut lines = LineCounter {
+        text,
+        offset: 0,
+        line: 1,
+    };
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes())
+        .into_records()
+        .filter_map(move |r| match r {
+            Ok(rec) if rec.len() == 1 && rec[0].is_empty() => None,
+            Ok(rec) => Some(Ok((lines.line_of(rec.position()), rec))),
+            Err(e) => Some(Err(TrajectoryError::Row {
+                line: lines.line_of(e.position()),
+                column: String::new(),
+                problem: e.to_string(),
+            })),
+        })
+}
+
+/// The 1-based line of increasing byte offsets into `text`, counted incrementally.
+struct LineCounter<'a> {
+    text: &'a str,
+    offset: usize,
+    line: usize,
+}
+
+impl LineCounter<'_> {
+    fn line_of(&mut self, pos: Option<&csv::Position>) -> usize {
+        let Some(byte) = pos.map(|p| p.byte() as usize) else {
+            return self.line;
+        };
+        // A record's position is where the previous one ended: step over the blank lines between.
+        let bytes = self.text.as_bytes();
+        let mut byte = byte.min(bytes.len());
+        while byte < bytes.len() && matches!(bytes[byte], b'\n' | b'\r') {
+            byte += 1;
+        }
+        if byte > self.offset {
+            let seen = &bytes[self.offset..byte];
+            self.line += seen.iter().filter(|&&b| b == b'\n').count();
+            self.offset = byte;
+        }
+        self.line
+    }
+}
+
 /// Quaternion norm tolerance when reading: the writer stores unit quaternions exactly, so only a
 /// hand-edited file can miss it.
 const TOL_QUAT_NORM: f64 = 1e-9;
@@ -235,7 +293,7 @@ impl Trajectory {
     }
 
     /// Writes the CSV (header line, then one line per sample).
-    pub fn write_csv(&self, mut out: impl Write) -> Result<(), WriteError> {
+    pub fn write_csv(&self, out: impl Write) -> Result<(), WriteError> {
         let n = self.dof_names.len();
         for (index, s) in self.samples.iter().enumerate() {
             for v in [&s.q, &s.qd, &s.qdd] {
@@ -250,9 +308,11 @@ impl Trajectory {
                 }
             }
         }
-        writeln!(out, "{}", self.header().join(","))?;
+        let mut csv = csv::WriterBuilder::new().from_writer(out);
+        csv.write_record(self.header())
+            .map_err(std::io::Error::from)?;
         let mut row: Vec<f64> = Vec::with_capacity(N_FIXED + 3 * n);
-        let mut line = String::new();
+        let mut field = String::new();
         for s in &self.samples {
             row.clear();
             row.push(s.t);
@@ -277,24 +337,25 @@ impl Trajectory {
             row.extend(s.q.iter());
             row.extend(s.qd.iter());
             row.extend(s.qdd.iter());
-            line.clear();
-            for (k, x) in row.iter().enumerate() {
-                if k > 0 {
-                    line.push(',');
-                }
-                line.push_str(&format!("{x}"));
+            for x in &row {
+                field.clear();
+                // Display of f64 is the shortest text that parses back to the same bits.
+                write!(field, "{x}").expect("formatting into a String cannot fail");
+                csv.write_field(&field).map_err(std::io::Error::from)?;
             }
-            writeln!(out, "{line}")?;
+            csv.write_record(None::<&[u8]>)
+                .map_err(std::io::Error::from)?;
         }
+        csv.flush()?;
         Ok(())
     }
 
     /// Reads a CSV written by [`Trajectory::write_csv`] (the coordinate names come from the
     /// `q.*` columns).
     pub fn read_csv(text: &str) -> Result<Trajectory, TrajectoryError> {
-        let mut lines = text.lines().enumerate();
-        let (_, header_line) = lines.next().ok_or(TrajectoryError::Empty)?;
-        let header: Vec<&str> = header_line.split(',').map(str::trim).collect();
+        let mut records = records(text);
+        let (_, header) = records.next().ok_or(TrajectoryError::Empty)??;
+        let header: Vec<&str> = header.iter().collect();
         let fixed = fixed_header();
         for (k, expected) in fixed.iter().enumerate() {
             let found = header.get(k).copied().unwrap_or("");
@@ -337,12 +398,8 @@ impl Trajectory {
         }
 
         let mut samples = Vec::new();
-        for (idx, line) in lines {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let line_no = idx + 1;
-            let fields: Vec<&str> = line.split(',').collect();
+        for record in records {
+            let (line_no, fields) = record?;
             if fields.len() != traj_header.len() {
                 return Err(TrajectoryError::Row {
                     line: line_no,
@@ -359,10 +416,10 @@ impl Trajectory {
             }
             let mut vals = Vec::with_capacity(fields.len());
             for (k, f) in fields.iter().enumerate() {
-                let v: f64 = f.trim().parse().map_err(|_| TrajectoryError::Row {
+                let v: f64 = f.parse().map_err(|_| TrajectoryError::Row {
                     line: line_no,
                     column: traj_header[k].clone(),
-                    problem: format!("`{}` is not a number", f.trim()),
+                    problem: format!("`{f}` is not a number"),
                 })?;
                 vals.push(v);
             }
