@@ -90,20 +90,33 @@ fn main() {
         println!();
     }
     // Worst latitude error of this crate outside the focal-disk edge (which is held to its
-    // condition number instead), in full digits.
-    for (mi, (name, _)) in methods.iter().enumerate().take(1) {
-        let worst = regions
-            .iter()
-            .filter(|r| r.as_str() != "focal_edge")
-            .map(|r| table[&(mi, r.clone())].lat)
-            .fold(0.0, f64::max);
-        let worst_h = regions
-            .iter()
-            .map(|r| table[&(mi, r.clone())].h)
-            .fold(0.0, f64::max);
-        println!();
-        println!(
-            "{name}: worst |dlat| off the focal edge {worst:.3e} rad, worst |dh| {worst_h:.2} ulp"
-        );
-    }
+    // condition number instead), in full digits and in ulp of the exact latitude.
+    let worst = regions
+        .iter()
+        .filter(|r| r.as_str() != "focal_edge")
+        .map(|r| table[&(0, r.clone())].lat)
+        .fold(0.0, f64::max);
+    let worst_h = regions
+        .iter()
+        .map(|r| table[&(0, r.clone())].h)
+        .fold(0.0, f64::max);
+    let worst_ulp = points
+        .iter()
+        .filter(|p| p.region != "focal_edge")
+        .map(|p| {
+            let g = to_geodetic(
+                &ell,
+                Ecef {
+                    x: p.x,
+                    y: p.y,
+                    z: p.z,
+                },
+            );
+            support::lat_err(p, g.lat).abs() / support::ulp(p.lat.hi)
+        })
+        .fold(0.0, f64::max);
+    println!();
+    println!(
+        "this crate: worst |dlat| off the focal edge {worst:.3e} rad ({worst_ulp:.3} ulp of the exact latitude), worst |dh| {worst_h:.2} ulp"
+    );
 }
