@@ -2,13 +2,13 @@
 //! WGS84 vectors, as the markdown table of `docs/benchmarks-geodesy.md`:
 //! `cargo bench -p geodetic --bench accuracy_table`.
 
-#[path = "../tests/support/baselines.rs"]
-mod baselines;
+#[path = "../tests/support/published.rs"]
+mod published;
 #[path = "../tests/support/mod.rs"]
 mod support;
 
-use baselines::Method;
 use geodetic::{to_geodetic, Ecef, Ellipsoid};
+use published::Method;
 use std::collections::BTreeMap;
 
 /// Worst |dlat| (rad), worst |dh| (ulp of max(|h|, |p|)) and how many outputs were not finite, for one region.
@@ -36,7 +36,7 @@ fn main() {
     let ell = Ellipsoid::WGS84;
     let points = support::points();
     let mut methods: Vec<(&str, Method)> = vec![("this crate", to_geodetic)];
-    methods.extend(baselines::ALL.iter().copied());
+    methods.extend(published::ALL.iter().copied());
     let mut regions: Vec<String> = Vec::new();
     for p in &points {
         if !regions.contains(&p.region) {

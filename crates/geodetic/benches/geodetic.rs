@@ -1,5 +1,5 @@
 //! Speed of ECEF -> geodetic: this crate (scalar loop and batch API) and the published methods of
-//! `tests/support/baselines.rs`, on the two seeded point sets of `common`, per point over 100k-point
+//! `tests/support/published.rs`, on the two seeded point sets of `common`, per point over 100k-point
 //! batches. Times are the benchmarking thread's CPU time, reported directly as ns per point.
 //! GeographicLib is timed on the same points by `scripts/geographiclib/run.sh` (see `anchor.rs`).
 
@@ -7,9 +7,9 @@ use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use geodetic::{to_ecef, to_geodetic, to_geodetic_batch, Ecef, Ellipsoid, Geodetic};
 
-#[path = "../tests/support/baselines.rs"]
-mod baselines;
 mod common;
+#[path = "../tests/support/published.rs"]
+mod published;
 
 use common::{thread_cpu_ns, N};
 
@@ -86,7 +86,7 @@ fn bench_sets(c: &mut Criterion<ThreadCpuTime>) {
                 black_box(&out);
             })
         });
-        for (name, f) in baselines::ALL {
+        for (name, f) in published::ALL {
             let id = name.to_lowercase().replace([' ', '(', ')'], "_");
             group.bench_function(BenchmarkId::from_parameter(id), |b| {
                 b.iter(|| {

@@ -178,7 +178,7 @@ pub fn sofair_printed(ell: &Ellipsoid, p: Ecef) -> Geodetic {
 /// The signature every method shares.
 pub type Method = fn(&Ellipsoid, Ecef) -> Geodetic;
 
-/// Every baseline with its display name, in the order of the README tables.
+/// Every published method with its display name, in the order of the accuracy table.
 pub const ALL: [(&str, Method); 6] = [
     ("Bowring (1 iteration)", bowring_1),
     ("Bowring (2 iterations)", bowring_2),
