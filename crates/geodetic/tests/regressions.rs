@@ -309,3 +309,23 @@ fn to_ecef_beyond_the_pole_continues_over_it() {
         assert!((u - v).abs() < 1e-8, "{over:?} vs {mirror:?}");
     }
 }
+
+/// The orbiter position of the STS-49 scenario (`assets/sts49.json`, `orbit.ecef`): latitude and
+/// height are the correct roundings of the exact values (mpmath at 60 digits: lat =
+/// 0.497418836827577835076 rad, h = 359999.999496183929954 m). Heights used to be 3 ulp off here.
+#[test]
+fn sts49_orbiter_position_is_correctly_rounded() {
+    let g = geo(967_847.876, -5_846_295.09, 3_197_093.971);
+    assert_eq!(
+        g.lat.to_bits(),
+        0.497_418_836_827_577_8_f64.to_bits(),
+        "lat {}",
+        g.lat
+    );
+    assert_eq!(
+        g.h.to_bits(),
+        359_999.999_496_183_94_f64.to_bits(),
+        "h {}",
+        g.h
+    );
+}
