@@ -2,13 +2,13 @@
 //! WGS84 vectors, as the markdown table of `docs/benchmarks-geodesy.md`:
 //! `cargo bench -p geodetic --bench accuracy_table`.
 
-#[path = "../tests/support/baselines.rs"]
-mod baselines;
+#[path = "../tests/support/published.rs"]
+mod published;
 #[path = "../tests/support/mod.rs"]
 mod support;
 
-use baselines::Method;
 use geodetic::{to_geodetic, Ecef, Ellipsoid};
+use published::Method;
 use std::collections::BTreeMap;
 
 /// Worst |dlat| (rad), worst |dh| (ulp of max(|h|, |p|)) and how many outputs were not finite, for one region.
@@ -36,7 +36,7 @@ fn main() {
     let ell = Ellipsoid::WGS84;
     let points = support::points();
     let mut methods: Vec<(&str, Method)> = vec![("this crate", to_geodetic)];
-    methods.extend(baselines::ALL.iter().copied());
+    methods.extend(published::ALL.iter().copied());
     let mut regions: Vec<String> = Vec::new();
     for p in &points {
         if !regions.contains(&p.region) {
@@ -90,20 +90,33 @@ fn main() {
         println!();
     }
     // Worst latitude error of this crate outside the focal-disk edge (which is held to its
-    // condition number instead), in full digits.
-    for (mi, (name, _)) in methods.iter().enumerate().take(1) {
-        let worst = regions
-            .iter()
-            .filter(|r| r.as_str() != "focal_edge")
-            .map(|r| table[&(mi, r.clone())].lat)
-            .fold(0.0, f64::max);
-        let worst_h = regions
-            .iter()
-            .map(|r| table[&(mi, r.clone())].h)
-            .fold(0.0, f64::max);
-        println!();
-        println!(
-            "{name}: worst |dlat| off the focal edge {worst:.3e} rad, worst |dh| {worst_h:.2} ulp"
-        );
-    }
+    // condition number instead), in full digits and in ulp of the exact latitude.
+    let worst = regions
+        .iter()
+        .filter(|r| r.as_str() != "focal_edge")
+        .map(|r| table[&(0, r.clone())].lat)
+        .fold(0.0, f64::max);
+    let worst_h = regions
+        .iter()
+        .map(|r| table[&(0, r.clone())].h)
+        .fold(0.0, f64::max);
+    let worst_ulp = points
+        .iter()
+        .filter(|p| p.region != "focal_edge")
+        .map(|p| {
+            let g = to_geodetic(
+                &ell,
+                Ecef {
+                    x: p.x,
+                    y: p.y,
+                    z: p.z,
+                },
+            );
+            support::lat_err(p, g.lat).abs() / support::ulp(p.lat.hi)
+        })
+        .fold(0.0, f64::max);
+    println!();
+    println!(
+        "this crate: worst |dlat| off the focal edge {worst:.3e} rad ({worst_ulp:.3} ulp of the exact latitude), worst |dh| {worst_h:.2} ulp"
+    );
 }
