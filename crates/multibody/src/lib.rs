@@ -39,6 +39,7 @@ pub mod momentum;
 pub mod rnea;
 pub mod spatial;
 pub mod workspace;
+pub mod world_inertia;
 
 pub use astronaut::{Astronaut, AstronautSpec, BallJoints};
 pub use error::ModelError;

@@ -41,11 +41,11 @@ pub struct Workspace {
     /// Joint-space inertia matrix (CRBA output, full symmetric).
     pub mass_matrix: DMatrix<f64>,
     /// Motion subspace columns of every dof in world axes about the world origin (CRBA scratch).
-    pub s_world: crate::jacobian::Jacobian,
+    pub s_world: nalgebra::OMatrix<f64, nalgebra::U6, nalgebra::Dyn>,
     /// Per joint, its motion subspace in world axes (CRBA).
-    pub joint_axes: Vec<crate::crba::JointAxes>,
+    pub joint_axes: Vec<crate::world_inertia::JointAxes>,
     /// Composite inertias in world axes about the world origin (CRBA).
-    pub crb: Vec<crate::crba::WorldInertia>,
+    pub crb: Vec<crate::world_inertia::WorldInertia>,
 }
 
 impl Workspace {
@@ -72,9 +72,9 @@ impl Workspace {
             tau: DVector::zeros(model.nv),
             ddq: DVector::zeros(model.nv),
             mass_matrix: DMatrix::zeros(model.nv, model.nv),
-            s_world: crate::jacobian::Jacobian::zeros(model.nv),
-            joint_axes: vec![crate::crba::JointAxes::default(); n],
-            crb: vec![crate::crba::WorldInertia::default(); n],
+            s_world: nalgebra::OMatrix::<f64, nalgebra::U6, nalgebra::Dyn>::zeros(model.nv),
+            joint_axes: vec![crate::world_inertia::JointAxes::default(); n],
+            crb: vec![crate::world_inertia::WorldInertia::default(); n],
         }
     }
 }

@@ -1,19 +1,23 @@
 //! `sandbox compare`: the scenario on the reference engine and on rapier, their differences, an
-//! overlay plot, and (`--convergence`) rapier's convergence table against the reference.
+//! overlay plot, and (`--convergence`) rapier's convergence table against the reference (the study
+//! itself is [`engines::convergence`]; this module prints, plots and writes).
 //!
 //! Both engines run the coupling given by `--coupling` (default kinematic). Output: a printed
 //! table, `compare.json` and `compare_overlay.{svg,png}` in `--out`.
 
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use engines::convergence::{convergence, reference_trajectory, ConvergenceRow};
+use engines::torques::peak_torques;
 use rapier_engine::compare::{compare, Comparison};
 use rapier_engine::RapierOptions;
 use scenario::Coupling;
 
+use crate::cli;
+use crate::inputs::{load_scenario, DEFAULT_SCENARIO};
 use crate::output::OutputDir;
 use crate::plots::{render, Figure, Panel, Series};
-use crate::run::{load_scenario, CouplingArg, SimOptions, DEFAULT_SCENARIO};
 
 /// Default output directory of the comparison.
 pub const DEFAULT_OUT: &str = "out/compare";
@@ -24,8 +28,8 @@ pub struct CompareArgs {
     #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Coupling of both runs.
-    #[arg(long, value_enum, default_value = "kinematic")]
-    pub coupling: CouplingArg,
+    #[arg(long, value_parser = cli::coupling(), default_value = "kinematic")]
+    pub coupling: Coupling,
     /// rapier ball joints: `chain` (three revolutes, exact Euler angles) or `spherical`.
     #[arg(long, default_value = "chain")]
     pub ball: String,
@@ -56,7 +60,7 @@ impl Default for CompareArgs {
     fn default() -> Self {
         CompareArgs {
             scenario: DEFAULT_SCENARIO.into(),
-            coupling: CouplingArg::Kinematic,
+            coupling: Coupling::Kinematic,
             ball: "chain".into(),
             geometry: "parry".into(),
             dt: None,
@@ -70,14 +74,10 @@ impl Default for CompareArgs {
 }
 
 fn options(args: &CompareArgs) -> Result<RapierOptions> {
-    let coupling = match args.coupling {
-        CouplingArg::Kinematic => Coupling::Kinematic,
-        CouplingArg::Dynamic => Coupling::Dynamic,
-    };
-    let mut o = crate::rapier::default_options(coupling);
-    o.ball_model = crate::rapier::parse_ball(&args.ball)
+    let mut o = engines::rapier::default_options(args.coupling);
+    o.ball_model = engines::rapier::parse_ball(&args.ball)
         .with_context(|| format!("`--ball {}`: expected `chain` or `spherical`", args.ball))?;
-    o.contact_geometry = crate::rapier::parse_geometry(&args.geometry).with_context(|| {
+    o.contact_geometry = engines::rapier::parse_geometry(&args.geometry).with_context(|| {
         format!(
             "`--geometry {}`: expected `parry` or `analytic`",
             args.geometry
@@ -241,38 +241,15 @@ fn overlay(
     render(&fig, dir)
 }
 
-/// Runs the reference engine on the scenario in `coupling`.
-fn reference_run(
-    s: &scenario::Scenario,
-    origin: &str,
-    coupling: Coupling,
-) -> Result<task_physics::Trajectory> {
-    if coupling == Coupling::Dynamic {
-        let d = reference_engine::dynamic::DynamicOptions::from_scenario(s);
-        let r = reference_engine::dynamic::simulate(s, &d)
-            .context("reference engine, dynamic coupling")?;
-        return Ok(r.trajectory);
-    }
-    let opts = SimOptions {
-        coupling: Coupling::Kinematic,
-        integrator: None,
-        posture: true,
-        stop_at: None,
-    };
-    let r = crate::reference::simulate(s, origin, &opts, &mut |_| {})
-        .context("reference engine, kinematic coupling")?;
-    Ok(r.trajectory)
-}
-
 pub fn run(args: CompareArgs) -> Result<()> {
     let loaded = load_scenario(&args.scenario, &args.set)?;
     let s = &loaded.scenario;
     let o = options(&args)?;
     let t0 = std::time::Instant::now();
-    let reference = reference_run(s, &loaded.origin, o.coupling)?;
+    let reference = reference_trajectory(s, &loaded.origin, o.coupling)?;
     let t_ref = t0.elapsed().as_secs_f64();
     let t1 = std::time::Instant::now();
-    let rapier = crate::rapier::run_with(s, &o).context("rapier engine")?;
+    let rapier = engines::rapier::run_with(s, &o).context("rapier engine")?;
     let t_rap = t1.elapsed().as_secs_f64();
     let c = compare(&reference, &rapier.trajectory)?;
     println!(
@@ -322,7 +299,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let mut json = serde_json::json!({
         "scenario": loaded.origin,
         "reference": { "engine": "reference", "coupling": format!("{:?}", o.coupling).to_lowercase(), "wall_s": t_ref },
-        "rapier": crate::rapier::diagnostics(&rapier),
+        "rapier": engines::rapier::diagnostics(&rapier),
         "rapier_wall_s": t_rap,
         "comparison": c,
         "peak_joint_torques": torques.as_ref().ok(),
@@ -355,105 +332,6 @@ pub fn run(args: CompareArgs) -> Result<()> {
         }
     );
     Ok(())
-}
-
-/// Peak |torque| of one joint (largest over its dof and over time), both engines.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct TorqueRow {
-    pub joint: String,
-    pub reference: f64,
-    pub rapier: f64,
-}
-
-/// The inverse-dynamics pass on both trajectories, peaks per joint.
-fn peak_torques(
-    s: &scenario::Scenario,
-    reference: &task_physics::Trajectory,
-    rapier: &task_physics::Trajectory,
-) -> Result<Vec<TorqueRow>> {
-    let peak = |traj: &task_physics::Trajectory| -> Result<Vec<(String, f64)>> {
-        let (_, h) = crate::reference::inverse_dynamics_pass(s, traj)?;
-        let limits = inverse_dynamics::StrengthLimits::paper();
-        let mut per_joint: Vec<(String, f64)> = Vec::new();
-        for p in inverse_dynamics::peaks(&h, &limits) {
-            let joint = p.dof.split('.').next().unwrap_or(&p.dof).to_string();
-            match per_joint.iter_mut().find(|(j, _)| *j == joint) {
-                Some((_, v)) => *v = v.max(p.torque.abs()),
-                None => per_joint.push((joint, p.torque.abs())),
-            }
-        }
-        Ok(per_joint)
-    };
-    let (a, b) = (peak(reference)?, peak(rapier)?);
-    Ok(a.into_iter()
-        .zip(b)
-        .map(|((joint, r), (_, p))| TorqueRow {
-            joint,
-            reference: r,
-            rapier: p,
-        })
-        .collect())
-}
-
-/// One row of the convergence study.
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct ConvergenceRow {
-    pub dt: f64,
-    pub iterations: usize,
-    pub wall_s: f64,
-    pub contact_start_left_diff: Option<f64>,
-    pub contact_start_right_diff: Option<f64>,
-    pub contact_end_left_diff: Option<f64>,
-    pub satellite_velocity_rel_diff: f64,
-    pub satellite_rates_rel_diff: f64,
-    pub bar_position_rms: f64,
-    pub bar_attitude_rms: f64,
-    pub max_loop_drift: f64,
-}
-
-/// rapier at dt = 2, 1, 0.5, 0.25 ms and 1-4 solver iterations against the reference.
-pub fn convergence(
-    s: &scenario::Scenario,
-    base: &RapierOptions,
-    reference: &task_physics::Trajectory,
-) -> Result<Vec<ConvergenceRow>> {
-    let mut rows = Vec::new();
-    for &dt in &[2e-3, 1e-3, 5e-4, 2.5e-4] {
-        for iterations in 1..=4 {
-            // The smallest step with 4 iterations costs minutes in the dynamic coupling; it
-            // adds nothing the 2-iteration row does not show.
-            if base.coupling == Coupling::Dynamic && dt < 4e-4 && iterations > 2 {
-                continue;
-            }
-            let o = RapierOptions {
-                dt,
-                solver_iterations: iterations,
-                ..*base
-            };
-            let t0 = std::time::Instant::now();
-            let r = crate::rapier::run_with(s, &o)
-                .with_context(|| format!("rapier at dt = {dt} s, {iterations} iterations"))?;
-            let wall = t0.elapsed().as_secs_f64();
-            let c = compare(reference, &r.trajectory)?;
-            rows.push(ConvergenceRow {
-                dt,
-                iterations,
-                wall_s: wall,
-                contact_start_left_diff: c.contact_start_diff[0],
-                contact_start_right_diff: c.contact_start_diff[1],
-                contact_end_left_diff: c.contact_end_diff[0],
-                satellite_velocity_rel_diff: c.satellite_velocity_rel_diff,
-                satellite_rates_rel_diff: c.satellite_rates_rel_diff,
-                bar_position_rms: c.bar_position_rms,
-                bar_attitude_rms: c.bar_attitude_rms,
-                max_loop_drift: r.max_loop_drift(),
-            });
-        }
-    }
-    if rows.is_empty() {
-        bail!("empty convergence study");
-    }
-    Ok(rows)
 }
 
 /// The convergence table as text (Markdown).

@@ -6,19 +6,18 @@
 use clap::{Parser, Subcommand};
 
 mod calibrate;
+mod cli;
 mod compare;
 mod export;
 mod geodesy;
+mod inputs;
 mod inverse_dynamics;
 mod output;
 mod plots;
 mod plots_sts49;
-mod rapier;
 mod recommendations;
-mod reference;
 mod run;
 mod sweep;
-mod sweep_engine;
 mod sweep_plots;
 
 #[derive(Parser)]
@@ -37,7 +36,7 @@ enum Command {
     /// Run a scenario on one engine and coupling, writing trajectory, torques, summary and plots.
     Run(run::RunArgs),
     /// Find the initial gap for the published first-contact time and a calibrated variant.
-    Calibrate(run::CalibrateArgs),
+    Calibrate(calibrate::CalibrateArgs),
     /// Run both engines on one scenario and compare them.
     Compare(compare::CompareArgs),
     /// Export the astronaut model to other formats.
@@ -61,7 +60,7 @@ fn main() {
     let result = match cli.command {
         None => run::default_run(),
         Some(Command::Run(a)) => run::run(a),
-        Some(Command::Calibrate(a)) => run::calibrate(a),
+        Some(Command::Calibrate(a)) => calibrate::calibrate(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Export(a)) => export::run(a),
         Some(Command::InverseDynamics(a)) => inverse_dynamics::run(a),

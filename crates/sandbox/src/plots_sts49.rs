@@ -4,23 +4,10 @@
 use std::path::Path;
 
 use anyhow::Result;
+use engines::ExtraSeries;
 use report::RunSeries;
 
 use crate::plots::{render, Figure, Panel, Series};
-
-/// Series beyond the summary's, for the force plots (one entry per sample, N; `e_ik` in m).
-#[derive(Clone, Debug, Default)]
-pub struct ExtraSeries {
-    pub radial_left: Vec<f64>,
-    pub radial_right: Vec<f64>,
-    pub friction_left: Vec<f64>,
-    pub friction_right: Vec<f64>,
-    pub hand_tangential_left: Vec<f64>,
-    pub hand_tangential_right: Vec<f64>,
-    pub e_ik: Vec<f64>,
-    /// Normal component of the force the bar actually receives from the hands (dynamic coupling), N.
-    pub hand_received_normal: Vec<f64>,
-}
 
 fn line(label: &str, x: &[f64], y: Vec<f64>) -> Series {
     Series {

@@ -8,8 +8,9 @@ use rayon::prelude::*;
 use studies::recommend::RawRecommendations;
 use studies::CaptureParams;
 
-use crate::sweep::{capture_assumptions, write_atomic};
-use crate::sweep_engine::{self, EngineSetup};
+use engines::CaseSetup;
+
+use crate::sweep::{capture_assumptions, suit_threshold, write_atomic};
 
 #[derive(clap::Args)]
 pub struct RecommendationsArgs {
@@ -33,12 +34,10 @@ pub fn run(args: RecommendationsArgs) -> Result<()> {
     let mut rec =
         RawRecommendations::from_json(&text).with_context(|| format!("{}", args.file.display()))?;
     if let Some(e) = &args.engine {
-        rec.engine = serde_json::from_value(serde_json::Value::String(e.clone()))
-            .with_context(|| format!("--engine {e}"))?;
+        rec.engine = e.parse().with_context(|| format!("--engine {e}"))?;
     }
     if let Some(c) = &args.coupling {
-        rec.coupling = serde_json::from_value(serde_json::Value::String(c.clone()))
-            .with_context(|| format!("--coupling {c}"))?;
+        rec.coupling = c.parse().with_context(|| format!("--coupling {c}"))?;
     }
     let dir = args.file.parent().unwrap_or(Path::new("."));
     let scenario_path = dir.join(&rec.scenario);
@@ -52,16 +51,16 @@ pub fn run(args: RecommendationsArgs) -> Result<()> {
         .with_context(|| format!("cannot read {}", capture_path.display()))?;
     let capture = CaptureParams::from_json(&capture_text)
         .with_context(|| format!("{}", capture_path.display()))?;
-    let threshold = sweep_engine::suit_threshold(&scenario_path)?;
-    let setup = EngineSetup::from_parts(
+    let threshold = suit_threshold(&scenario_path)?;
+    let setup = CaseSetup::from_parts(
         rec.engine,
         rec.coupling,
-        &scenario_path,
+        &scenario_path.display().to_string(),
         scenario_text,
         vec![],
         capture.clone(),
     )?;
-    let runner = sweep_engine::runner(&setup);
+    let runner = setup.runner();
     let cases = rec.cases();
     let records: Vec<_> = cases
         .par_iter()

@@ -1,54 +1,24 @@
-//! `sandbox` (default run), `sandbox run` and `sandbox calibrate`: run a scenario on an engine, print
+//! `sandbox` (default run) and `sandbox run`: run a scenario on an engine, print
 //! the published comparison and write `trajectory.csv`, `torques.csv`, `summary.json` and the plots.
 //!
-//! An engine is one variant of [`EngineKind`]; each produces an [`EngineRun`] (the engine-neutral
-//! [`report::RunSeries`] plus its CSV tables), so the report, the plots and the files are the same
-//! code for every engine.
+//! An engine is one variant of [`EngineKind`]; each produces an [`engines::EngineRun`] (the
+//! engine-neutral [`report::RunSeries`] plus its CSV tables), so the report, the plots and the files
+//! are the same code for every engine.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
+use engines::SimOptions;
 use indicatif::{ProgressBar, ProgressStyle};
-use report::{BudgetConstants, Published, RunSeries};
-use scenario::{Coupling, Scenario};
+use scenario::{Coupling, EngineKind, IntegratorKind};
 
+use crate::cli;
+use crate::inputs::{
+    budget_constants, load_published, load_scenario, orbit_summary, DEFAULT_DYNAMIC_OUT,
+    DEFAULT_OUT, DEFAULT_PUBLISHED, DEFAULT_SCENARIO,
+};
 use crate::output::OutputDir;
-
-/// Default scenario file.
-pub const DEFAULT_SCENARIO: &str = "assets/sts49.json";
-/// Published results shipped with the repository.
-pub const DEFAULT_PUBLISHED: &str = "assets/published.json";
-/// Default output directory.
-pub const DEFAULT_OUT: &str = "out/sts49";
-/// Output directory of the default run's dynamic-coupling part.
-pub const DEFAULT_DYNAMIC_OUT: &str = "out/sts49-dynamic";
-/// The calibrated variant written by `sandbox calibrate`.
-pub const CALIBRATED_SCENARIO: &str = "assets/sts49-calibrated.json";
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum EngineKind {
-    /// Our reduced-coordinate reference solver.
-    Reference,
-    /// rapier3d-f64 0.36 (crates/rapier-engine).
-    Rapier,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum CouplingArg {
-    /// The paper's method: bar and satellite under contact and hand forces, posture by IK.
-    Kinematic,
-    /// Two-way: the astronaut as a dynamic body with loop closures.
-    Dynamic,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum IntegratorArg {
-    /// Adaptive Dormand-Prince 5(4) (`sim.rtol`, `sim.atol`, `sim.max_step`).
-    Adaptive,
-    /// Fixed-step RK4 (`sim.rk4_dt`).
-    Rk4,
-}
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct RunArgs {
@@ -56,14 +26,14 @@ pub struct RunArgs {
     #[arg(long, default_value = DEFAULT_SCENARIO)]
     pub scenario: PathBuf,
     /// Coupling of the astronaut to the bar (default: the scenario's `sim.coupling`).
-    #[arg(long, value_enum)]
-    pub coupling: Option<CouplingArg>,
+    #[arg(long, value_parser = cli::coupling())]
+    pub coupling: Option<Coupling>,
     /// Engine (default: reference).
-    #[arg(long, value_enum, default_value = "reference")]
+    #[arg(long, value_parser = cli::engine(), default_value = "reference")]
     pub engine: EngineKind,
     /// Integrator (default: the scenario's `sim.integrator`).
-    #[arg(long, value_enum)]
-    pub integrator: Option<IntegratorArg>,
+    #[arg(long, value_parser = cli::integrator())]
+    pub integrator: Option<IntegratorKind>,
     /// Override a scenario value, e.g. `--set contact.k_normal=2000` (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
@@ -93,137 +63,6 @@ impl Default for RunArgs {
     }
 }
 
-#[derive(clap::Args, Debug, Clone)]
-pub struct CalibrateArgs {
-    /// Scenario file to calibrate (its `initial.gap` is rewritten in place).
-    #[arg(long, default_value = DEFAULT_SCENARIO)]
-    pub scenario: PathBuf,
-    /// Where the calibrated variant goes.
-    #[arg(long, default_value = CALIBRATED_SCENARIO)]
-    pub calibrated: PathBuf,
-    /// Published results (the 0.8 s target, the satellite numbers).
-    #[arg(long, default_value = DEFAULT_PUBLISHED)]
-    pub published: PathBuf,
-    /// Report only; write nothing.
-    #[arg(long)]
-    pub dry_run: bool,
-}
-
-/// A scenario loaded from a file with overrides applied, and the edited text.
-pub struct Loaded {
-    pub scenario: Scenario,
-    pub origin: String,
-}
-
-/// Splits `PATH=VALUE`.
-fn parse_set(s: &str) -> Result<(String, String)> {
-    match s.split_once('=') {
-        Some((p, v)) if !p.trim().is_empty() => Ok((p.trim().to_string(), v.to_string())),
-        _ => bail!("`--set {s}`: expected PATH=VALUE, e.g. `--set contact.k_normal=2000`"),
-    }
-}
-
-/// Reads, overrides and validates a scenario file.
-pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Loaded> {
-    let origin = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading scenario {origin}"))?;
-    let overrides = sets
-        .iter()
-        .map(|s| parse_set(s))
-        .collect::<Result<Vec<_>>>()?;
-    let text = if overrides.is_empty() {
-        text
-    } else {
-        scenario::apply_overrides(&text, &overrides)?
-    };
-    let scenario = Scenario::from_json_str(&text, &origin)?;
-    Ok(Loaded { scenario, origin })
-}
-
-/// Reads the published results.
-pub fn load_published(path: &Path) -> Result<Published> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("reading published results {}", path.display()))?;
-    Published::from_json(&text).with_context(|| path.display().to_string())
-}
-
-/// The momentum-budget constants from the scenario.
-pub fn budget_constants(s: &Scenario) -> BudgetConstants {
-    BudgetConstants {
-        satellite_mass: s.satellite.mass,
-        satellite_ixx: s.satellite.inertia[(0, 0)],
-        mu: s.contact.mu,
-        ring_radius: s.satellite.ring.radius,
-        c_p: s.hand.c_p,
-        reach: s.hand.reach,
-    }
-}
-
-/// The orbiter's geodetic position (WGS84) from the scenario's ECEF `orbit` block, if it has one.
-pub fn orbit_summary(s: &Scenario) -> Option<report::OrbitSummary> {
-    let o = s.orbit?;
-    let g = geodetic::to_geodetic(
-        &geodetic::Ellipsoid::WGS84,
-        geodetic::Ecef {
-            x: o.ecef.x,
-            y: o.ecef.y,
-            z: o.ecef.z,
-        },
-    );
-    Some(report::OrbitSummary {
-        lat_deg: g.lat.to_degrees(),
-        lon_deg: g.lon.to_degrees(),
-        height: g.h,
-    })
-}
-
-/// What an engine hands back.
-pub struct EngineRun {
-    pub series: RunSeries,
-    /// The recorded trajectory and its `trajectory.csv` text.
-    pub trajectory: task_physics::Trajectory,
-    pub trajectory_csv: String,
-    /// `torques.csv` text, when the inverse-dynamics pass ran.
-    pub torques_csv: Option<String>,
-    /// Extra per-run facts for summary.json (integrator counters, IK statistics, ...).
-    pub diagnostics: serde_json::Value,
-    /// Series for the plots beyond the summary's (friction, radial, tangential hand forces).
-    pub extra_plots: crate::plots_sts49::ExtraSeries,
-}
-
-/// Options common to every engine.
-#[derive(Clone, Copy, Debug)]
-pub struct SimOptions {
-    pub coupling: Coupling,
-    pub integrator: Option<IntegratorArg>,
-    pub posture: bool,
-    pub stop_at: Option<f64>,
-}
-
-impl EngineKind {
-    pub fn name(self) -> &'static str {
-        match self {
-            EngineKind::Reference => "reference",
-            EngineKind::Rapier => "rapier",
-        }
-    }
-
-    /// Runs the scenario on this engine.
-    pub fn simulate(
-        self,
-        s: &Scenario,
-        origin: &str,
-        opts: &SimOptions,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<EngineRun> {
-        match self {
-            EngineKind::Reference => crate::reference::simulate(s, origin, opts, progress),
-            EngineKind::Rapier => crate::rapier::simulate(s, origin, opts, progress),
-        }
-    }
-}
-
 fn progress_bar(duration: f64) -> ProgressBar {
     let steps = (duration * 100.0).round().max(1.0) as u64;
     let pb = ProgressBar::new(steps);
@@ -249,11 +88,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let loaded = load_scenario(&args.scenario, &args.set)?;
     let published = load_published(&args.published)?;
     let s = &loaded.scenario;
-    let coupling = match args.coupling {
-        Some(CouplingArg::Kinematic) => Coupling::Kinematic,
-        Some(CouplingArg::Dynamic) => Coupling::Dynamic,
-        None => s.sim.coupling,
-    };
+    let coupling = args.coupling.unwrap_or(s.sim.coupling);
     let opts = SimOptions {
         coupling,
         integrator: args.integrator,
@@ -267,18 +102,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         pb.set_message(format!("t = {t:.2} / {duration:.2} s"));
     };
     let started = std::time::Instant::now();
-    let result = args
-        .engine
-        .simulate(s, &loaded.origin, &opts, &mut progress);
+    let result = engines::simulate(args.engine, s, &loaded.origin, &opts, &mut progress);
     pb.finish_and_clear();
     let engine_run = result.with_context(|| {
         format!(
             "{} engine, {} coupling, {}",
             args.engine.name(),
-            match coupling {
-                Coupling::Kinematic => "kinematic",
-                Coupling::Dynamic => "dynamic",
-            },
+            coupling.name(),
             loaded.origin
         )
     })?;
@@ -383,20 +213,16 @@ pub fn run(args: RunArgs) -> Result<()> {
 pub fn default_run() -> Result<()> {
     // The paper's method first (kinematic coupling, reference engine), with the published table.
     run(RunArgs::default())?;
-    // The two-way dynamic coupling of MODEL.md on the same scenario: what none of the published
+    // The two-way dynamic coupling of docs/model.md on the same scenario: what none of the published
     // work did (the body's inertia and passive stiffness act on the bar; the force the bar actually
     // receives is reported beside the commanded push).
     println!();
     run(RunArgs {
-        coupling: Some(CouplingArg::Dynamic),
+        coupling: Some(Coupling::Dynamic),
         out: DEFAULT_DYNAMIC_OUT.into(),
         ..RunArgs::default()
     })?;
-    // The same scenario on rapier beside the reference (issue 5): `sandbox compare`.
+    // The same scenario on rapier beside the reference: `sandbox compare`.
     println!();
     crate::compare::run(crate::compare::CompareArgs::default())
-}
-
-pub fn calibrate(args: CalibrateArgs) -> Result<()> {
-    crate::calibrate::calibrate(args)
 }

@@ -1,6 +1,6 @@
 //! `sandbox sweep / merge / sensitivity`: parameter studies on the real engines, resumable and
-//! shardable, with tables and plots. The machinery is the `studies` crate; this module does the
-//! files, the terminal and the wiring of the engines.
+//! shardable, with tables and plots. The machinery is the `studies` crate and the case runner is
+//! `engines::CaseSetup`; this module does the files, the terminal and the wiring.
 
 use std::fs::{self, OpenOptions};
 use std::io::{IsTerminal, Read, Write};
@@ -13,7 +13,9 @@ use rayon::prelude::*;
 use studies::results::{self, ParsedResults};
 use studies::{sensitivity as sens, table, CaptureParams, CaseRecord, CaseSpec, Shard, Study};
 
-use crate::sweep_engine::{self, EngineSetup};
+use engines::CaseSetup;
+use scenario::{Coupling, EngineKind};
+
 use crate::sweep_plots;
 
 #[derive(clap::Args)]
@@ -186,8 +188,14 @@ fn param_order(study: &Study) -> Vec<String> {
 pub fn run(args: SweepArgs) -> Result<()> {
     let loaded = load_study(&args.study)?;
     let study = &loaded.study;
-    let setup = EngineSetup::new(&loaded).with_context(|| format!("{}", args.study.display()))?;
-    let runner = sweep_engine::runner(&setup);
+    let setup = CaseSetup::for_study(
+        study,
+        &loaded.scenario_path.display().to_string(),
+        loaded.scenario_text.clone(),
+        loaded.capture.clone(),
+    )
+    .with_context(|| format!("{}", args.study.display()))?;
+    let runner = setup.runner();
 
     let all = study.cases();
     let shard = args.shard.unwrap_or(Shard::ALL);
@@ -328,7 +336,7 @@ fn write_outputs(
     write_atomic(&out.join("best.txt"), best.as_bytes())?;
     // Tables are on disk already: a closed pipe (`| head`) must not turn into a panic.
     let _ = write!(std::io::stdout().lock(), "{best}");
-    let threshold = sweep_engine::suit_threshold(&loaded.scenario_path)?;
+    let threshold = suit_threshold(&loaded.scenario_path)?;
     let written = sweep_plots::study_plots(&loaded.study, &sorted, out, threshold)?;
     let _ = writeln!(
         std::io::stdout().lock(),
@@ -431,12 +439,14 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
             args.scenario.display()
         );
     }
-    let engine: studies::Engine =
-        serde_json::from_value(serde_json::Value::String(args.engine.clone()))
-            .with_context(|| format!("--engine {}", args.engine))?;
-    let coupling: studies::Coupling =
-        serde_json::from_value(serde_json::Value::String(args.coupling.clone()))
-            .with_context(|| format!("--coupling {}", args.coupling))?;
+    let engine: EngineKind = args
+        .engine
+        .parse()
+        .with_context(|| format!("--engine {}", args.engine))?;
+    let coupling: Coupling = args
+        .coupling
+        .parse()
+        .with_context(|| format!("--coupling {}", args.coupling))?;
     let capture_path = args
         .scenario
         .parent()
@@ -444,15 +454,15 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
         .join("capture.json");
     let capture = CaptureParams::from_json(&read(&capture_path)?)
         .with_context(|| format!("{}", capture_path.display()))?;
-    let setup = EngineSetup::from_parts(
+    let setup = CaseSetup::from_parts(
         engine,
         coupling,
-        &args.scenario,
+        &args.scenario.display().to_string(),
         text.clone(),
         vec![],
         capture,
     )?;
-    let runner = sweep_engine::runner(&setup);
+    let runner = setup.runner();
     let plan = sens::plan(&scalars, args.rel_step);
     let pool = pool(args.threads)?;
     let bar = progress(plan.cases.len(), false);
@@ -527,4 +537,24 @@ pub fn sensitivity(args: SensitivityArgs) -> Result<()> {
     write_atomic(&path, csv.as_bytes())?;
     out!("\nwrote {}", path.display());
     Ok(())
+}
+
+/// The 40 N suit force threshold from `studies/thresholds.json` beside the scenario file.
+pub fn suit_threshold(scenario_path: &Path) -> Result<f64> {
+    let path: PathBuf = scenario_path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .join("studies/thresholds.json");
+    let text =
+        fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    let v = scenario::get_value(&text, "suit_force_threshold")
+        .with_context(|| format!("{}", path.display()))?;
+    v.as_f64()
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .with_context(|| {
+            format!(
+                "{}: `suit_force_threshold` = {v}: must be a number > 0",
+                path.display()
+            )
+        })
 }

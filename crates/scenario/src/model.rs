@@ -4,6 +4,7 @@
 //! [`crate::validate`], so engines may rely on positive masses, physical inertias and ordered limits.
 
 use nalgebra::{Matrix3, Unit, Vector3};
+use serde::{Deserialize, Serialize};
 
 /// Name of the foot restraint (inertial) in joint `child` fields: the ankles attach to it.
 pub const GROUND: &str = "ground";
@@ -378,8 +379,10 @@ pub fn contact_time_scale(m_bar: f64, m_sat: f64, contact: &Contact) -> f64 {
     1.0 / omega.max(lambda)
 }
 
-/// Which time integrator the engines use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which time integrator the engines use (`"adaptive"` or `"rk4"` in scenario files and on the
+/// command line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum IntegratorKind {
     /// Embedded Runge-Kutta with error control (`rtol`, `atol`, `max_step`).
     Adaptive,
@@ -387,8 +390,10 @@ pub enum IntegratorKind {
     Rk4,
 }
 
-/// Which engine runs the scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// Which engine runs the scenario (`"reference"` or `"rapier"` in scenario and study files and on
+/// the command line).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum EngineKind {
     /// Our reduced-coordinate reference solver.
     Reference,
@@ -396,14 +401,70 @@ pub enum EngineKind {
     Rapier,
 }
 
-/// How the astronaut is coupled to the bar (MODEL.md "Two couplings").
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How the astronaut is coupled to the bar (docs/model.md, "Two couplings"); `"kinematic"` or
+/// `"dynamic"` in scenario and study files and on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Coupling {
     /// The paper's method: bar and satellite under contact and hand forces, posture by IK.
     Kinematic,
     /// Two-way: the astronaut as a dynamic body with loop closures.
     Dynamic,
 }
+
+/// A name that is not one of a choice's spellings (`"rk5"` for an integrator).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown {what} `{given}`: expected {expected}")]
+pub struct UnknownChoice {
+    /// What was being chosen: `engine`, `coupling` or `integrator`.
+    pub what: &'static str,
+    /// The text given.
+    pub given: String,
+    /// The accepted spellings, quoted.
+    pub expected: &'static str,
+}
+
+/// `name`, `ALL`, `Display` and `FromStr` for a choice enum, from one table of spellings.
+macro_rules! choice {
+    ($ty:ident, $what:literal, $expected:literal, [$($variant:ident => $name:literal),+]) => {
+        impl $ty {
+            /// Every variant, in declaration order.
+            pub const ALL: &'static [$ty] = &[$($ty::$variant),+];
+
+            /// The spelling in scenario and study files and on the command line.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $name),+
+                }
+            }
+        }
+
+        impl std::fmt::Display for $ty {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        impl std::str::FromStr for $ty {
+            type Err = UnknownChoice;
+
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
+                match s {
+                    $($name => Ok($ty::$variant),)+
+                    _ => Err(UnknownChoice {
+                        what: $what,
+                        given: s.to_string(),
+                        expected: $expected,
+                    }),
+                }
+            }
+        }
+    };
+}
+
+choice!(IntegratorKind, "integrator", "`adaptive` or `rk4`", [Adaptive => "adaptive", Rk4 => "rk4"]);
+choice!(EngineKind, "engine", "`reference` or `rapier`", [Reference => "reference", Rapier => "rapier"]);
+choice!(Coupling, "coupling", "`kinematic` or `dynamic`", [Kinematic => "kinematic", Dynamic => "dynamic"]);
 
 /// Simulation settings, SI.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -38,3 +38,44 @@ fn asset_loads_and_is_canonical() {
         "assets/sts49.json is not in canonical layout"
     );
 }
+
+/// Every choice's spelling parses back to it through `FromStr` and through serde, and `Display`
+/// prints that spelling.
+#[test]
+fn choice_spellings_round_trip_through_from_str_display_and_serde() {
+    #[track_caller]
+    fn check<T>(all: &[T], names: &[&str])
+    where
+        T: Copy
+            + PartialEq
+            + std::fmt::Debug
+            + std::fmt::Display
+            + std::str::FromStr
+            + serde::Serialize
+            + serde::de::DeserializeOwned,
+        <T as std::str::FromStr>::Err: std::fmt::Debug,
+    {
+        assert_eq!(all.len(), names.len());
+        for (v, name) in all.iter().zip(names) {
+            assert_eq!(v.to_string(), *name);
+            assert_eq!(name.parse::<T>().unwrap(), *v);
+            assert_eq!(serde_json::to_string(v).unwrap(), format!("\"{name}\""));
+            assert_eq!(
+                serde_json::from_str::<T>(&format!("\"{name}\"")).unwrap(),
+                *v
+            );
+        }
+    }
+    check(EngineKind::ALL, &["reference", "rapier"]);
+    check(Coupling::ALL, &["kinematic", "dynamic"]);
+    check(IntegratorKind::ALL, &["adaptive", "rk4"]);
+}
+
+#[test]
+fn unknown_choice_names_what_and_the_spellings() {
+    let e = "rk5".parse::<IntegratorKind>().unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "unknown integrator `rk5`: expected `adaptive` or `rk4`"
+    );
+}

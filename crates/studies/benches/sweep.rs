@@ -7,6 +7,7 @@ use std::io;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use scenario::{Coupling, EngineKind};
 use studies::{run_cases, CaptureParams, CaseOutcome, CaseSpec, CaseSummary, Study};
 
 const SCENARIO: &str = include_str!("../../../assets/sts49.json");
@@ -22,7 +23,11 @@ fn reference_case(spec: &CaseSpec, capture: &CaptureParams) -> Result<CaseOutcom
     let text = scenario::apply_overrides(SCENARIO, &pairs).map_err(|e| e.to_string())?;
     let s =
         scenario::Scenario::from_json_str(&text, "assets/sts49.json").map_err(|e| e.to_string())?;
-    let rows = studies::engines::reference_kinematic_rows(&s)?;
+    let traj = engines::sweep_trajectory(EngineKind::Reference, Coupling::Kinematic, &s)?;
+    let rows = studies::trajectory::rows_from_trajectory(
+        &traj,
+        &s.satellite.ring.normal_body.into_inner(),
+    );
     studies::reduce::reduce(&rows, capture).map_err(|e| e.to_string())
 }
 

@@ -14,13 +14,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::case::{CaseRecord, CaseSpec};
 use crate::error::{parse_json, StudyError};
-use crate::study::{valid_path, Coupling, Engine};
+use scenario::{Coupling, EngineKind};
+
+use crate::study::valid_path;
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawRecommendations {
     pub scenario: String,
-    pub engine: Engine,
+    pub engine: EngineKind,
     pub coupling: Coupling,
     pub recommendations: Vec<RawRecommendation>,
 }

@@ -22,6 +22,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use scenario::{Coupling, EngineKind};
+
 use crate::capture::{CaptureParams, RawCapture};
 use crate::case::CaseSpec;
 use crate::error::{parse_json, StudyError};
@@ -31,24 +33,6 @@ use crate::prng::Xoshiro256StarStar;
 /// typo (`"n": 1000000`) is caught before it allocates.
 pub const MAX_CASES: usize = 10_000_000;
 
-/// Which engine runs the cases.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Engine {
-    /// Our reduced-coordinate reference solver.
-    Reference,
-    /// rapier3d-f64.
-    Rapier,
-}
-
-/// How the astronaut is coupled to the bar (MODEL.md, "Two couplings").
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Coupling {
-    Kinematic,
-    Dynamic,
-}
-
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawStudy {
@@ -57,7 +41,7 @@ pub struct RawStudy {
     pub description: Option<String>,
     /// Scenario file, relative to the study file.
     pub scenario: String,
-    pub engine: Engine,
+    pub engine: EngineKind,
     pub coupling: Coupling,
     /// Fixed overrides applied to every case before the swept parameters.
     #[serde(default)]
@@ -145,7 +129,7 @@ pub struct Study {
     pub name: String,
     pub description: Option<String>,
     pub scenario: String,
-    pub engine: Engine,
+    pub engine: EngineKind,
     pub coupling: Coupling,
     pub overrides: Vec<(String, f64)>,
     pub parameters: Vec<Parameter>,

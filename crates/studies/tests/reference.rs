@@ -29,12 +29,13 @@ fn engine_runner(
         let text = scenario::apply_overrides(SCENARIO, &pairs).map_err(|e| e.to_string())?;
         let s = scenario::Scenario::from_json_str(&text, "assets/sts49.json")
             .map_err(|e| e.to_string())?;
-        let traj = if rapier {
-            studies::engines::rapier(&s, scenario::Coupling::Kinematic)?
+        let engine = if rapier {
+            scenario::EngineKind::Rapier
         } else {
-            studies::engines::reference_kinematic(&s)?
+            scenario::EngineKind::Reference
         };
-        let rows = studies::engines::rows_from_trajectory(
+        let traj = engines::sweep_trajectory(engine, scenario::Coupling::Kinematic, &s)?;
+        let rows = studies::trajectory::rows_from_trajectory(
             &traj,
             &s.satellite.ring.normal_body.into_inner(),
         );

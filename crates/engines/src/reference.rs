@@ -1,62 +1,22 @@
-//! The reference engine behind `sandbox run --engine reference`: runs the kinematic coupling of
+//! The reference engine behind [`simulate`](crate::simulate): runs the kinematic or the dynamic coupling of
 //! `reference-engine` and turns its samples into the engine-neutral series and CSV tables.
 
 use anyhow::Result;
 use reference_engine::kinematic::{self, Integrator, KinematicRun, KinematicSettings};
 use report::{RunSeries, SeriesMeta};
-use scenario::{Coupling, Scenario};
-use task_physics::Trajectory;
+use scenario::{Coupling, IntegratorKind, Scenario};
 
-use crate::plots_sts49::ExtraSeries;
-use crate::run::{EngineRun, IntegratorArg, SimOptions};
+use crate::run::{extra_series, trajectory_csv, EngineRun, SimOptions};
+use crate::torques::attach_torques;
 
 /// How the arm extension that drives eq. 4 is obtained (reported in summary.json).
 pub const E_METHOD: &str = "bar pose and the shoulder midpoint of the t = 0 IK posture (fixed)";
-
-/// How the inverse-dynamics pass resolves the leg loop (reported in summary.json).
-pub const TORQUE_METHOD: &str =
-    "RNEA with the palm loads -F_H, both boots clamped; the leg loop resolved by the \
-     minimum stiffness-weighted torque norm (sum tau^2 / k)";
-
-/// Joint torques of a recorded trajectory (any engine) and their CSV text.
-pub fn inverse_dynamics_pass(
-    s: &Scenario,
-    traj: &Trajectory,
-) -> Result<(String, inverse_dynamics::TorqueHistory)> {
-    let mut id = inverse_dynamics::InverseDynamics::new(s, multibody::BallJoints::EulerChain)?;
-    let motion = inverse_dynamics::motion_from_trajectory(traj);
-    let history = id.run(&motion, inverse_dynamics::Mode::Clamped)?;
-    let mut csv = Vec::new();
-    history.write_csv(&mut csv)?;
-    Ok((String::from_utf8(csv)?, history))
-}
-
-/// Runs the inverse-dynamics pass on `traj`, puts its torques into `series` and returns
-/// `torques.csv` (one place for every engine and coupling).
-pub fn attach_torques(s: &Scenario, traj: &Trajectory, series: &mut RunSeries) -> Result<String> {
-    let (torques_csv, history) = inverse_dynamics_pass(s, traj)?;
-    series.torque_dof_names = history.dof_names.clone();
-    series.torques = history
-        .samples
-        .iter()
-        .map(|x| x.tau.as_slice().to_vec())
-        .collect();
-    series.torque_method = TORQUE_METHOD.into();
-    Ok(torques_csv)
-}
-
-/// `trajectory.csv` text of a recorded trajectory.
-pub fn trajectory_csv(traj: &Trajectory) -> Result<String> {
-    let mut csv = Vec::new();
-    traj.write_csv(&mut csv)?;
-    Ok(String::from_utf8(csv)?)
-}
 
 /// The reference engine's settings for a scenario and the command-line options.
 pub fn settings(s: &Scenario, opts: &SimOptions) -> KinematicSettings {
     let mut k = KinematicSettings::from_scenario(s);
     match opts.integrator {
-        Some(IntegratorArg::Adaptive) => {
+        Some(IntegratorKind::Adaptive) => {
             k.integrator = Integrator::Adaptive(multibody::integrator::Dopri5 {
                 rtol: s.sim.rtol,
                 atol: s.sim.atol,
@@ -65,7 +25,7 @@ pub fn settings(s: &Scenario, opts: &SimOptions) -> KinematicSettings {
                 ..Default::default()
             })
         }
-        Some(IntegratorArg::Rk4) => {
+        Some(IntegratorKind::Rk4) => {
             k.integrator = Integrator::Rk4(multibody::integrator::Rk4 { h: s.sim.rk4_dt })
         }
         None => {}
@@ -75,6 +35,7 @@ pub fn settings(s: &Scenario, opts: &SimOptions) -> KinematicSettings {
     k
 }
 
+/// Runs the scenario on the reference engine in `opts.coupling`.
 pub fn simulate(
     s: &Scenario,
     origin: &str,
@@ -98,14 +59,14 @@ fn simulate_dynamic(
     use reference_engine::dynamic::{self, DynamicIntegrator, DynamicOptions};
     let mut o = DynamicOptions::from_scenario(s);
     match opts.integrator {
-        Some(IntegratorArg::Adaptive) => {
+        Some(IntegratorKind::Adaptive) => {
             o.integrator = DynamicIntegrator::Adaptive {
                 rtol: s.sim.rtol,
                 atol: s.sim.atol,
                 max_step: s.sim.max_step,
             }
         }
-        Some(IntegratorArg::Rk4) => o.integrator = DynamicIntegrator::Rk4 { dt: s.sim.rk4_dt },
+        Some(IntegratorKind::Rk4) => o.integrator = DynamicIntegrator::Rk4 { dt: s.sim.rk4_dt },
         None => {}
     }
     if let Some(t) = opts.stop_at {
@@ -184,20 +145,6 @@ fn meta(s: &Scenario, origin: &str) -> SeriesMeta {
         reach: s.hand.reach,
         arm_extension_method: E_METHOD.into(),
     }
-}
-
-/// Force columns for the plots, from any trajectory.
-pub fn extra_series(traj: &Trajectory) -> ExtraSeries {
-    let mut extra = ExtraSeries::default();
-    for smp in &traj.samples {
-        extra.radial_left.push(smp.contact[0].f_r);
-        extra.radial_right.push(smp.contact[1].f_r);
-        extra.friction_left.push(smp.contact[0].f_t.abs());
-        extra.friction_right.push(smp.contact[1].f_t.abs());
-        extra.hand_tangential_left.push(smp.hand.left.norm());
-        extra.hand_tangential_right.push(smp.hand.right.norm());
-    }
-    extra
 }
 
 fn to_engine_run(s: &Scenario, origin: &str, run: &KinematicRun) -> Result<EngineRun> {

@@ -1,5 +1,5 @@
-//! The rapier engine behind `sandbox run --engine rapier` (and `sandbox compare`): runs
-//! `rapier-engine` and turns its trajectory into the engine-neutral series and CSV tables.
+//! The rapier engine behind [`simulate`](crate::simulate): runs `rapier-engine` and turns its trajectory into
+//! the engine-neutral series and CSV tables (the same inverse-dynamics pass as the reference's).
 
 use anyhow::Result;
 use rapier_engine::{BallJointModel, ContactGeometry, ExtensionSource, RapierOptions, RapierRun};
@@ -8,7 +8,7 @@ use scenario::{Coupling, Scenario};
 
 use crate::run::{EngineRun, SimOptions};
 
-/// The options `sandbox run --engine rapier` uses: the step and iteration count chosen from the
+/// The options a rapier run uses by default: the step and iteration count chosen from the
 /// convergence study (crates/rapier-engine/README.md), revolute-chain balls, parry contact.
 pub fn default_options(coupling: Coupling) -> RapierOptions {
     RapierOptions::for_coupling(coupling)
@@ -32,7 +32,7 @@ pub fn run_with(s: &Scenario, options: &RapierOptions) -> Result<RapierRun> {
     Ok(rapier_engine::run(s, options)?)
 }
 
-/// `sandbox run --engine rapier`.
+/// Runs the scenario on rapier in `opts.coupling`.
 pub fn simulate(
     s: &Scenario,
     origin: &str,
@@ -87,9 +87,9 @@ pub fn diagnostics(run: &RapierRun) -> serde_json::Value {
 
 fn to_engine_run(s: &Scenario, origin: &str, run: &RapierRun) -> Result<EngineRun> {
     let mut series = series(s, origin, run);
-    let extra = crate::reference::extra_series(&run.trajectory);
+    let extra = crate::run::extra_series(&run.trajectory);
     // The same inverse-dynamics pass as the reference engine's, on rapier's trajectory.
-    let torques_csv = match crate::reference::attach_torques(s, &run.trajectory, &mut series) {
+    let torques_csv = match crate::torques::attach_torques(s, &run.trajectory, &mut series) {
         Ok(csv) => Some(csv),
         Err(e) => {
             eprintln!("warning: no joint torques for the rapier run: {e:#}");
@@ -97,7 +97,7 @@ fn to_engine_run(s: &Scenario, origin: &str, run: &RapierRun) -> Result<EngineRu
         }
     };
     Ok(EngineRun {
-        trajectory_csv: crate::reference::trajectory_csv(&run.trajectory)?,
+        trajectory_csv: crate::run::trajectory_csv(&run.trajectory)?,
         trajectory: run.trajectory.clone(),
         torques_csv,
         diagnostics: diagnostics(run),
