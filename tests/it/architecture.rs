@@ -118,15 +118,17 @@ fn studies_never_depends_on_an_engine() {
 }
 
 #[test]
-fn engines_is_the_one_crate_depending_on_both_engines() {
-    for krate in crate_dirs() {
+fn engines_is_the_one_library_depending_on_both_engines() {
+    // The binary also names both (for `compare`'s rapier options and the export command); every
+    // library besides `engines` sees at most one.
+    for krate in crate_dirs().into_iter().filter(|k| k != "sandbox") {
         let deps = normal_dependencies(&krate);
         let both = deps.iter().any(|d| d == "reference-engine")
             && deps.iter().any(|d| d == "rapier-engine");
         assert_eq!(
             both,
             krate == "engines",
-            "{krate}: only crates/engines may depend on both engines (deps {deps:?})"
+            "{krate}: only crates/engines may depend on both engines among the libraries (deps {deps:?})"
         );
     }
 }
