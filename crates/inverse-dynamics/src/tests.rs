@@ -262,7 +262,7 @@ fn torque_csv_quotes_names_with_commas() {
         text.push_str(&format!("{},{}\n", 0.01 * k as f64, row.join(",")));
     }
     let motion = parse_motion_csv(&text, &names).unwrap();
-    let mut id = InverseDynamics::new(&scn, multibody::BallJoints::EulerChain).unwrap();
+    let mut id = InverseDynamics::new(&scn, astronaut::BallJoints::EulerChain).unwrap();
     let mut h = id.run(&motion, Mode::OpenTree).unwrap();
     h.dof_names[0] = "left \"ankle\", roll".into();
     let mut buf = Vec::new();

@@ -2,7 +2,6 @@
 
 pub mod capture;
 pub mod case;
-pub mod engines;
 pub mod error;
 pub mod prng;
 pub mod recommend;
@@ -13,10 +12,11 @@ pub mod shard;
 pub mod study;
 pub mod sweep;
 pub mod table;
+pub mod trajectory;
 
 pub use capture::{CaptureOutcome, CaptureParams, SeatSample};
 pub use case::{CaseOutcome, CaseRecord, CaseSpec, CaseSummary};
 pub use error::{ResultsError, StudyError};
 pub use shard::Shard;
-pub use study::{Coupling, Engine, Study};
+pub use study::Study;
 pub use sweep::{run_cases, Runner, SweepStats};
