@@ -10,7 +10,7 @@ use multibody::{SpatialForce, Workspace};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
 
-/// The bound: two independent double-precision implementations agree to round-off, far below.
+/// The bound: two independent double-precision implementations agree to round-off, far below.
 const TOL_GOLDEN: f64 = 1e-9;
 
 fn scenario() -> scenario::Scenario {
