@@ -183,12 +183,17 @@ fn to_engine_run(s: &Scenario, origin: &str, run: &KinematicRun) -> Result<Engin
         "max_abs_e_minus_e_ik": max_e_diff,
         "ik_max_iterations_per_instant": max_iter,
     });
-    // The inverse-dynamics pass on the recorded motion.
-    let torques_csv = attach_torques(s, &traj, &mut series)?;
+    // The inverse-dynamics pass on the recorded motion; without the posture at every output
+    // instant (`SimOptions::posture` off) there is no motion to feed it, and no torques.
+    let torques_csv = if run.samples.iter().all(|x| x.posture.is_some()) {
+        Some(attach_torques(s, &traj, &mut series)?)
+    } else {
+        None
+    };
     Ok(EngineRun {
         trajectory_csv: trajectory_csv(&traj)?,
         trajectory: traj,
-        torques_csv: Some(torques_csv),
+        torques_csv,
         diagnostics,
         extra_plots: extra,
         series,
