@@ -137,55 +137,13 @@ pub fn differentiate(t: &[f64], x: &[DVector<f64>]) -> Result<Derivatives, Motio
 fn records(
     text: &str,
 ) -> impl Iterator<Item = Result<(usize, csv::StringRecord), MotionError>> + '_ {
-    // Physical line numbers from byte offsets: the csv crate's own count runs ahead of blank lines.
-    let mut lines = LineCounter {
-        text,
-        offset: 0,
-        line: 1,
-    };
-    csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes())
-        .into_records()
-        .filter_map(move |r| match r {
-            Ok(rec) if rec.len() == 1 && rec[0].is_empty() => None,
-            Ok(rec) if rec.get(0).is_some_and(|c| c.starts_with('#')) => None,
-            Ok(rec) => Some(Ok((lines.line_of(rec.position()), rec))),
-            Err(e) => Some(Err(MotionError::Cell {
-                line: lines.line_of(e.position()),
-                column: String::new(),
-                problem: e.to_string(),
-            })),
+    task_physics::trajectory::csv_records(text, true).map(|r| {
+        r.map_err(|(line, problem)| MotionError::Cell {
+            line,
+            column: String::new(),
+            problem,
         })
-}
-
-/// The 1-based line of increasing byte offsets into `text`, counted incrementally.
-struct LineCounter<'a> {
-    text: &'a str,
-    offset: usize,
-    line: usize,
-}
-
-impl LineCounter<'_> {
-    fn line_of(&mut self, pos: Option<&csv::Position>) -> usize {
-        let Some(byte) = pos.map(|p| p.byte() as usize) else {
-            return self.line;
-        };
-        // A record's position is where the previous one ended: step over the blank lines between.
-        let bytes = self.text.as_bytes();
-        let mut byte = byte.min(bytes.len());
-        while byte < bytes.len() && matches!(bytes[byte], b'\n' | b'\r') {
-            byte += 1;
-        }
-        if byte > self.offset {
-            let seen = &bytes[self.offset..byte];
-            self.line += seen.iter().filter(|&&b| b == b'\n').count();
-            self.offset = byte;
-        }
-        self.line
-    }
+    })
 }
 
 /// Parse a motion CSV (see the module docs). `dof_names` are the 31 coordinate names.

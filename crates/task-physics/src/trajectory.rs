@@ -188,6 +188,22 @@ pub enum WriteError {
 fn records(
     text: &str,
 ) -> impl Iterator<Item = Result<(usize, csv::StringRecord), TrajectoryError>> + '_ {
+    csv_records(text, false).map(|r| {
+        r.map_err(|(line, problem)| TrajectoryError::Row {
+            line,
+            column: String::new(),
+            problem,
+        })
+    })
+}
+
+/// The records of a CSV text (ours: the trajectory here, motion files in `inverse-dynamics`) with
+/// the 1-based line each starts on: fields trimmed, blank lines skipped and, with `comments`, lines
+/// whose first field starts with `#`. An unreadable record gives its line and the reader's message.
+pub fn csv_records(
+    text: &str,
+    comments: bool,
+) -> impl Iterator<Item = Result<(usize, csv::StringRecord), (usize, String)>> + '_ {
     // Physical line numbers from byte offsets: the csv crate's own count runs ahead of blank lines.
     let mut lines = LineCounter {
         text,
@@ -202,12 +218,9 @@ fn records(
         .into_records()
         .filter_map(move |r| match r {
             Ok(rec) if rec.len() == 1 && rec[0].is_empty() => None,
+            Ok(rec) if comments && rec.get(0).is_some_and(|c| c.starts_with('#')) => None,
             Ok(rec) => Some(Ok((lines.line_of(rec.position()), rec))),
-            Err(e) => Some(Err(TrajectoryError::Row {
-                line: lines.line_of(e.position()),
-                column: String::new(),
-                problem: e.to_string(),
-            })),
+            Err(e) => Some(Err((lines.line_of(e.position()), e.to_string()))),
         })
 }
 
