@@ -256,7 +256,24 @@ fn bad_values_are_named() {
     check_override(
         "contact.normal_gate",
         "sometimes",
-        "assets/sts49.json: `contact.normal_gate` = \"sometimes\": must be one of \"ungated\", \"capture_range\"",
+        "assets/sts49.json: `contact.normal_gate` = \"sometimes\": must be one of \"mouth\", \"ungated\"",
+    );
+    check_override(
+        "contact.model",
+        "quadratic",
+        "assets/sts49.json: `contact.model` = \"quadratic\": must be one of \"linear\", \"hunt_crossley\"",
+    );
+    check_override(
+        "contact.mouth.flank_angle",
+        "90",
+        "assets/sts49.json: `contact.mouth.flank_angle` = 90: must be < 90 (the half-angle of a V that \
+         opens toward the ring)",
+    );
+    check_override(
+        "contact.mouth.lip_thickness",
+        "0.12",
+        "assets/sts49.json: `contact.mouth.lip_thickness` = 0.12: must be < twice \
+         `contact.mouth.half_width` = 0.12 (the lip must fit in the mouth)",
     );
     check_override(
         "hand.c_d_sign",
@@ -338,13 +355,14 @@ fn serde_errors_name_the_path() {
         |v| {
             v["contact"].as_object_mut().unwrap().remove("mu");
         },
-        "assets/sts49.json: `contact`: missing field `mu` at line 109 column 3",
+        "assets/sts49.json: `contact`: missing field `mu` at line 130 column 3",
     );
     check_edit(
         |v| v["contact"]["k_tangent"] = json!({"value": 1, "unit": "N/m", "source": "?"}),
         "assets/sts49.json: `contact.k_tangent`: unknown field `k_tangent`, expected one of \
-         `k_normal`, `k_radial`, `b_normal`, `b_radial`, `mu`, `capture_range`, `v_reg`, `normal_gate` \
-         at line 114 column 15",
+         `k_normal`, `k_radial`, `b_normal`, `b_radial`, `mu`, `mouth`, `v_reg`, `normal_gate`, `model`, \
+         `hunt_crossley_alpha` \
+         at line 135 column 15",
     );
     check_edit(
         |v| v["contact"]["k_normal"]["value"] = json!("stiff"),
@@ -411,7 +429,7 @@ fn bad_overrides_are_named() {
         "contact.k_nromal",
         "2000",
         "override `contact.k_nromal`: no field `k_nromal` in `contact` (fields: k_normal, k_radial, \
-         b_normal, b_radial, mu, capture_range, v_reg, normal_gate)",
+         b_normal, b_radial, mu, mouth, v_reg, normal_gate, model, hunt_crossley_alpha)",
     );
     check(
         "contact.k_normal",
@@ -530,7 +548,7 @@ fn differing_values(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
                 match mb.get(k) {
                     Some(vb) => differing_values(va, vb, &p, out),
                     // An optional field left out means its default.
-                    None if p == "contact.normal_gate" && va["value"] == "ungated" => {}
+                    None if p == "contact.normal_gate" && va["value"] == "mouth" => {}
                     None => out.push(p),
                 }
             }
@@ -574,6 +592,7 @@ fn every_number_has_a_unit_and_a_source() {
             "mirror",
             "same as",
             "calibrated",
+            "our choice",
         ]
         .iter()
         .any(|tag| row.source.contains(tag));

@@ -253,6 +253,7 @@ fn meta(s: &Scenario) -> SeriesMeta {
         reach: s.hand.reach,
         joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: "fixed shoulder midpoint".into(),
+        capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     }
 }
 
@@ -441,14 +442,16 @@ fn bound_adaptive(name: &str) -> f64 {
 /// Fixed-step RK4 (1 ms, then 0.5 ms) converges only at first order through the contact onsets,
 /// where the normal force switches on inside a step; measured against the adaptive run at 0.5 ms:
 /// right contact 5e-5 s, velocity 1.4e-5 m/s (0.15 %), yaw rate 1e-3 deg/s, bar yaw 4e-3 deg,
-/// bar travel 5e-4 m, peak hand force 0.03 N. These bounds are twice that: they say what the RK4
-/// option is good for, not that it matches the adaptive run.
+/// bar travel 5e-4 m, peak hand force 0.03 N, settled left elbow 1.7e-2 deg (the arms take the
+/// bar's motion, so the bar's travel difference reaches the elbow angle almost undivided). These
+/// bounds are about twice that: they say what the RK4 option is good for, not that it matches the
+/// adaptive run.
 fn bound_rk4(name: &str) -> f64 {
     match kind(name) {
         Kind::Time => 1e-4,
         Kind::Velocity => 3e-5,
         Kind::Rate => 2e-3,
-        Kind::Angle => 1e-2,
+        Kind::Angle => 4e-2,
         Kind::Length => 1e-3,
         Kind::Force => 6e-2,
     }
@@ -540,8 +543,12 @@ const TOL_RATE_CONSISTENCY_REL: f64 = 1e-4;
 #[test]
 fn posture_rates_are_derivatives_of_the_posture() {
     let s = scenario_with(&[("sim.output_interval", "0.002")]);
+    // The fixed-shoulder extension keeps the bar's acceleration smooth; with the posture's
+    // shoulders e's anchor is renewed at every output instant, a step of O(a dt^2) in the push
+    // that a second difference of the rates would see.
     let settings = KinematicSettings {
         stop_at: Some(0.6),
+        extension: kinematic::Extension::InitialShoulders,
         ..KinematicSettings::from_scenario(&s)
     };
     let run = kinematic::run(&s, &settings, &mut |_| {}).expect("run");

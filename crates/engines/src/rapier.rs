@@ -62,8 +62,13 @@ pub fn series(s: &Scenario, origin: &str, run: &RapierRun) -> RunSeries {
         reach: s.hand.reach,
         joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: e_method(&run.options).into(),
+        capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     };
     let mut r = RunSeries::from_trajectory(&run.trajectory, &meta);
+    // The engine's own record also covers the loss the samples can not show (no posture).
+    if let Some(loss) = &run.capture_lost {
+        r.capture_lost = Some(report::CaptureLostSummary::from_loss(loss));
+    }
     r.ik_residual = run.loop_drift.clone();
     r
 }

@@ -10,7 +10,9 @@ use crate::run::{extra_series, trajectory_csv, EngineRun, SimOptions};
 use crate::torques::attach_torques;
 
 /// How the arm extension that drives eq. 4 is obtained (reported in summary.json).
-pub const E_METHOD: &str = "bar pose and the shoulder midpoint of the t = 0 IK posture (fixed)";
+pub const E_METHOD: &str =
+    "bar pose and the shoulder midpoint of the posture solved at each output instant, carried on \
+     with its velocity to the next";
 
 /// The reference engine's settings for a scenario and the command-line options.
 pub fn settings(s: &Scenario, opts: &SimOptions) -> KinematicSettings {
@@ -83,6 +85,7 @@ fn simulate_dynamic(
         reach: s.hand.reach,
         joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: "shoulder midpoint of the dynamic posture".into(),
+        capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     };
     let mut series = RunSeries::from_trajectory(&traj, &meta);
     let mut extra = extra_series(&traj);
@@ -129,6 +132,9 @@ fn simulate_dynamic(
 pub fn series(s: &Scenario, origin: &str, run: &KinematicRun) -> RunSeries {
     let traj = run.trajectory();
     let mut r = RunSeries::from_trajectory(&traj, &meta(s, origin));
+    if let Some(loss) = &run.capture_lost {
+        r.capture_lost = Some(report::CaptureLostSummary::from_loss(loss));
+    }
     r.ik_residual = run
         .samples
         .iter()
@@ -146,12 +152,17 @@ fn meta(s: &Scenario, origin: &str) -> SeriesMeta {
         reach: s.hand.reach,
         joints: report::JointGroups::from_astronaut(&s.astronaut),
         arm_extension_method: E_METHOD.into(),
+        capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     }
 }
 
 fn to_engine_run(s: &Scenario, origin: &str, run: &KinematicRun) -> Result<EngineRun> {
     let traj = run.trajectory();
     let mut series = RunSeries::from_trajectory(&traj, &meta(s, origin));
+    // The engine's own record also covers the loss the samples can not show (no posture).
+    if let Some(loss) = &run.capture_lost {
+        series.capture_lost = Some(report::CaptureLostSummary::from_loss(loss));
+    }
     series.ik_residual = run
         .samples
         .iter()

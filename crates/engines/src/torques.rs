@@ -24,16 +24,31 @@ pub fn inverse_dynamics_pass(
     Ok((String::from_utf8(csv)?, history))
 }
 
-/// Runs the inverse-dynamics pass on `traj`, puts its torques into `series` and returns
-/// `torques.csv` (one place for every engine and coupling).
+/// The static part of the joint torques along `traj`: the same postures and palm loads with every
+/// rate and acceleration zero, so only the loads act (no gravity in orbit). The leg loop's
+/// resolution is linear in the open-tree torques, so total - static is the inertial part.
+pub fn static_torques(s: &Scenario, traj: &Trajectory) -> Result<inverse_dynamics::TorqueHistory> {
+    let mut id = inverse_dynamics::InverseDynamics::new(s, astronaut::BallJoints::EulerChain)?;
+    let mut motion = inverse_dynamics::motion_from_trajectory(traj);
+    for v in motion.rates.iter_mut().chain(motion.accels.iter_mut()) {
+        v.fill(0.0);
+    }
+    Ok(id.run(&motion, inverse_dynamics::Mode::Clamped)?)
+}
+
+/// Runs the inverse-dynamics pass on `traj` (the total and its static part), puts the torques
+/// into `series` and returns `torques.csv` (one place for every engine and coupling).
 pub fn attach_torques(s: &Scenario, traj: &Trajectory, series: &mut RunSeries) -> Result<String> {
     let (torques_csv, history) = inverse_dynamics_pass(s, traj)?;
+    let rows = |h: &inverse_dynamics::TorqueHistory| -> Vec<Vec<f64>> {
+        h.samples
+            .iter()
+            .map(|x| x.tau.as_slice().to_vec())
+            .collect()
+    };
     series.torque_dof_names = history.dof_names.clone();
-    series.torques = history
-        .samples
-        .iter()
-        .map(|x| x.tau.as_slice().to_vec())
-        .collect();
+    series.torques = rows(&history);
+    series.torques_static = rows(&static_torques(s, traj)?);
     series.torque_method = TORQUE_METHOD.into();
     Ok(torques_csv)
 }

@@ -128,7 +128,7 @@ pub struct PostureState {
 /// The joint springs seen by the IK energy (per anatomical dof).
 #[derive(Clone, Debug)]
 pub struct Springs {
-    /// Eq. 6 stiffness, N m/rad.
+    /// Eq. 6 stiffness times the joint's posture-rule weight, N m/rad.
     pub k: DVector<f64>,
     /// Bias angles, rad.
     pub bias: DVector<f64>,
@@ -145,7 +145,8 @@ impl Springs {
         let mut limits = Vec::new();
         for j in &astronaut.joints {
             for d in 0..j.kind.n_dof() {
-                k.push(j.stiffness);
+                // The posture rule's weight picks which joints take the motion (Joint::posture_weight).
+                k.push(j.stiffness * j.posture_weight);
                 limits.push(j.limits[d]);
             }
         }

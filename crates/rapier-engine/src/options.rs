@@ -28,10 +28,11 @@ impl ContactGeometry {
 /// Where the kinematic coupling's arm extension e (eq. 4) comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ExtensionSource {
-    /// The shoulder midpoint of the t = 0 posture, fixed (the reference engine's choice).
+    /// The shoulder midpoint of the t = 0 posture, fixed (a comparison option).
     InitialShoulders,
     /// The shoulder midpoint of the posture solved at each output instant, carried between
-    /// instants with its velocity.
+    /// instants with its velocity (the default, and the reference engine's
+    /// `kinematic::Extension::Posture`: one e per run, the solved posture's own).
     Posture,
 }
 
@@ -69,7 +70,7 @@ impl Default for RapierOptions {
             solver_iterations: 1,
             ring_faceting_tolerance: 1e-4,
             duration: None,
-            extension: ExtensionSource::InitialShoulders,
+            extension: ExtensionSource::Posture,
             posture: true,
         }
     }

@@ -4,9 +4,10 @@
 //! regular polygon of `n` capsules whose axes are the polygon's edges. Its vertices lie on the
 //! circle, so the faceting error (largest distance from the circle to the polygon) is the sagitta
 //! `r_s (1 - cos(pi / n))`; [`ring_segments_for_tolerance`] picks the smallest `n` below a bound.
-//! Each v-guide is a compound of two capsules meeting at the apex and opening toward the ring
-//! (bar body +x), spread along the bar z axis (the radial direction at the apex) by the capture
-//! range, so the narrow phase sees the ring lip whenever it is inside the guide's mouth.
+//! Each v-guide is the mouth of the contact law (`scenario::GuideMouth`): two capsules from the apex
+//! opening toward the ring (bar body +x) to the mouth's half-width along the bar z axis (the radial
+//! direction at the apex) at the mouth's depth, and a stem behind the apex as wide as the mouth's
+//! capture range, so the narrow phase sees the ring lip exactly while it can be inside the mouth.
 //!
 //! The shapes only serve the narrow phase and the nearest-point query: rapier's own contact
 //! response is disabled for them (empty solver groups) and they carry no mass.

@@ -25,7 +25,7 @@ use rapier3d_f64::dynamics::{
 };
 use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, InteractionGroups};
 use rapier3d_f64::pipeline::PhysicsWorld;
-use scenario::{Coupling, JointKind, Scenario, Side};
+use scenario::{Coupling, JointKind, NormalGate, Scenario, Side};
 
 use crate::astronaut::{BallJointModel, Rig};
 use crate::convert::{pose_from_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier};
@@ -35,7 +35,10 @@ use crate::options::{ContactGeometry, ExtensionSource, RapierOptions};
 use crate::setup::{initial_state, targets, Assembly, InitialState};
 use crate::shapes::{v_guide_shape, FacetedRing, RingGeometry};
 use crate::task::{self, BodyMotion, ParryRing, TaskInputs};
-use task_physics::{ContactSample, HandSample, Sample as TrajSample, TaskForces, Trajectory};
+use task_physics::{
+    CaptureLoss, CaptureWatch, ContactSample, HandSample, Sample as TrajSample, TaskForces,
+    Trajectory,
+};
 
 /// Time step of the central differences that give the posture rates, s.
 const RATE_STEP: f64 = 5e-3;
@@ -43,13 +46,12 @@ const RATE_STEP: f64 = 5e-3;
 const SHAPE_RADIUS: f64 = 0.005;
 /// Length of the v-guide stem behind the apex, m: the deepest penetration the gate covers.
 const GUIDE_STEM: f64 = 1.0;
-/// Radius of the stem, m: the largest radial offset |d_r| at which the gate still reports a
-/// penetrating apex. The law (docs/model.md, "Contact law") keeps its normal force while the apex
-/// is past the ring
-/// plane whatever d_r; STS-49 reaches |d_r| = 0.35 m on the right side in its last 0.1 s, long
-/// after the lip has left the guide, so the gate is made wide enough (0.5 m) to stay a superset of
-/// the law's contact set there (a 0.25 m stem drops that contact: 8.7 % on the final velocity).
-const GUIDE_STEM_RADIUS: f64 = 0.5;
+/// Radius of the stem with the comparison option `normal_gate = Ungated`, m: that law keeps its
+/// normal force while the apex is past the ring plane whatever d_r (STS-49 reaches |d_r| = 0.35 m
+/// that way), so the narrow phase must see the ring that far off the apex's radial line. With the
+/// mouth gate (the default) the stem's radius is the mouth's capture range: the parry v-guide is
+/// the mouth itself.
+const UNGATED_STEM_RADIUS: f64 = 0.5;
 
 /// A finished rapier run.
 #[derive(Clone, Debug)]
@@ -76,6 +78,9 @@ pub struct RapierRun {
     pub ik_failures: usize,
     /// Posture-solver iterations summed over the run.
     pub ik_iterations: usize,
+    /// Where the capture was lost ([`task_physics::CaptureWatch`] at the output instants); the run
+    /// stops at that output instant.
+    pub capture_lost: Option<CaptureLoss>,
 }
 
 impl RapierRun {
@@ -143,15 +148,21 @@ fn add_task_bodies(
         satellite,
         &mut world.bodies,
     );
-    let capture = scenario.contact.capture_range;
+    // The V: flanks from the apex to the mouth's half-width at its depth, and the stem that sees
+    // the lip once it is past the apex, as wide as the mouth holds it.
+    let mouth = &scenario.contact.mouth;
+    let stem_radius = match scenario.contact.normal_gate {
+        NormalGate::Mouth => mouth.capture_range(),
+        NormalGate::Ungated => UNGATED_STEM_RADIUS,
+    };
     let guide = |apex: &Vector3<f64>| {
         collider(v_guide_shape(
             apex,
-            capture,
-            capture,
+            mouth.depth(),
+            mouth.half_width,
             GUIDE_STEM,
             SHAPE_RADIUS,
-            GUIDE_STEM_RADIUS,
+            stem_radius,
         ))
     };
     let gl = world.colliders.insert_with_parent(
@@ -383,6 +394,8 @@ fn run_kinematic(
     let mut last_mid = (0.0, Vector3::zeros(), Vector3::zeros());
     let mut ik_failures = 0;
     let mut ik_iterations = 0;
+    let mut watch = CaptureWatch::new(&scenario.contact);
+    let mut capture_lost = None;
     for step in 0..=n_steps {
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
@@ -401,8 +414,16 @@ fn run_kinematic(
                 &Vector3::zeros(),
                 &Vector3::zeros(),
             );
-            let p = solver.solve(time, &tg)?;
-            last_mid = (time, p.shoulder_midpoint, p.shoulder_midpoint_velocity);
+            // Where no posture holds the palms on the wheel the hands have lost the bar: the
+            // attempt is over (the instant is not recorded).
+            match solver.solve(time, &tg) {
+                Ok(p) => last_mid = (time, p.shoulder_midpoint, p.shoulder_midpoint_velocity),
+                Err(EngineError::Ik { .. }) => {
+                    capture_lost = Some(CaptureLoss::no_posture(time));
+                    break;
+                }
+                Err(e) => return Err(e),
+            }
         }
         let (mid, mid_v) = match options.extension {
             ExtensionSource::InitialShoulders => (init.posture.shoulder_midpoint, Vector3::zeros()),
@@ -412,6 +433,11 @@ fn run_kinematic(
         let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
+        }
+        if output {
+            // The attempt is over once a guide is past the ring face outside the mouth: this
+            // instant is recorded like any other, then the run stops.
+            capture_lost = watch.observe(time, [(&f.left).into(), (&f.right).into()]);
         }
         if output {
             // The recorded posture and its exact rates (central differences of the KKT point
@@ -432,6 +458,11 @@ fn run_kinematic(
                         ik_failures += 1;
                         solver.reset_warm_start();
                         None
+                    }
+                    // With the posture's shoulders in the loop the hands have lost the bar.
+                    Err(EngineError::Ik { .. }) => {
+                        capture_lost.get_or_insert(CaptureLoss::no_posture(time));
+                        break;
                     }
                     Err(e) => return Err(e),
                 }
@@ -469,7 +500,7 @@ fn run_kinematic(
                 }
             }
         }
-        if step == n_steps {
+        if step == n_steps || capture_lost.is_some() {
             break;
         }
         apply_contact_loads(&mut world, &tb, &f);
@@ -487,6 +518,7 @@ fn run_kinematic(
         max_ring_point_difference: max_diff,
         ik_failures,
         ik_iterations,
+        capture_lost,
     })
 }
 
@@ -643,6 +675,8 @@ fn run_dynamic(
     // post-step velocity to measure the force the bar received from the astronaut.
     let mut pending: Option<(usize, Vector3<f64>, Vector3<f64>)> = None;
     let mut prev_qdot: Option<Vec<f64>> = None;
+    let mut watch = CaptureWatch::new(&scenario.contact);
+    let mut capture_lost = None;
     for step in 0..=n_steps {
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
@@ -653,6 +687,10 @@ fn run_dynamic(
             // rapier's step: v+ = v + dt (F_ext + F_joints) / m, so the welds' force is exact.
             let received = scenario.bar.mass * (bar.velocity - v_before) / options.dt - f_contact;
             traj.samples[i].hand.received = received;
+        }
+        if capture_lost.is_some() {
+            // The sample at the loss has its received force: the attempt is over.
+            break;
         }
         update_springs(&mut world, &parts, a.k_stop);
         let (mid, mid_v) = shoulder_midpoint(&world, &parts);
@@ -687,6 +725,7 @@ fn run_dynamic(
             ));
             let c = f.contact_on_bar(&bar.state());
             pending = Some((traj.samples.len() - 1, c.force, bar.velocity));
+            capture_lost = watch.observe(time, [(&f.left).into(), (&f.right).into()]);
         }
         if step == n_steps {
             break;
@@ -725,6 +764,7 @@ fn run_dynamic(
         max_ring_point_difference: max_diff,
         ik_failures: 0,
         ik_iterations: 0,
+        capture_lost,
     })
 }
 

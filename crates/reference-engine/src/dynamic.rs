@@ -56,7 +56,7 @@ use multibody::integrator::{
 use multibody::ModelError;
 use nalgebra::Vector3;
 use scenario::{IntegratorKind, Scenario};
-use task_physics::{HandSample, Sample, Trajectory};
+use task_physics::{CaptureLoss, CaptureWatch, HandSample, Sample, Trajectory};
 
 /// How to integrate the dynamic coupling.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -176,6 +176,9 @@ pub struct DynamicRun {
     pub projection_stats: ProjectionStats,
     /// Degrees of freedom of the system (43).
     pub nv: usize,
+    /// Where the capture was lost ([`CaptureWatch`] at the output instants): the run's last sample
+    /// is that instant.
+    pub capture_lost: Option<CaptureLoss>,
 }
 
 /// Runs the dynamic coupling of `scn` with `opts`.
@@ -194,7 +197,7 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
     let t_out: Vec<f64> = (0..=n_out)
         .map(|i| (i as f64 * opts.output_interval).min(opts.duration))
         .collect();
-    let mut rec = Recorder::new(t_out.len());
+    let mut rec = Recorder::new(t_out.len(), CaptureWatch::new(&scn.contact));
     let mut stats = Stats::default();
     let result: Result<(), IntegrateError> = match opts.integrator {
         DynamicIntegrator::Adaptive {
@@ -216,15 +219,20 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
             let r = settings.integrate(&mut sys, &mut ws, 0.0, &mut y, &t_out, |_, t, y| {
                 states.push((t, y.to_vec()))
             });
-            match r {
-                Ok(s) => {
-                    stats = s;
-                    for (t, y) in &states {
-                        rec.record(&mut sys, &astro, *t, y)?;
-                    }
-                    Ok(())
+            if let Ok(s) = &r {
+                stats = *s;
+            }
+            // The states up to a failure are kept: a run whose capture was lost before the
+            // integration failed ends at the loss, like any other.
+            for (t, y) in &states {
+                rec.record(&mut sys, &astro, *t, y)?;
+                if rec.capture_lost.is_some() {
+                    break;
                 }
-                Err(e) => Err(e),
+            }
+            match r {
+                Err(_) if rec.capture_lost.is_some() => Ok(()),
+                r => r.map(|_| ()),
             }
         }
         DynamicIntegrator::Rk4 { .. } | DynamicIntegrator::Ros2 { .. } => {
@@ -261,6 +269,9 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                         stats.rejected += s.rejected;
                         stats.evaluations += s.evaluations;
                         rec.record(&mut sys, &astro, w[1], &y)?;
+                        if rec.capture_lost.is_some() {
+                            break;
+                        }
                     }
                     Err(e) => {
                         out = Err(e);
@@ -281,6 +292,8 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
         palm_force_on_bar,
         max_pos,
         max_rot,
+        capture_lost,
+        ..
     } = rec;
     Ok(DynamicRun {
         trajectory: Trajectory {
@@ -294,6 +307,7 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
         stats,
         projection_stats,
         nv: astro.model.nv,
+        capture_lost,
     })
 }
 
@@ -303,15 +317,19 @@ struct Recorder {
     palm_force_on_bar: Vec<[Vector3<f64>; 2]>,
     max_pos: f64,
     max_rot: f64,
+    watch: CaptureWatch,
+    capture_lost: Option<CaptureLoss>,
 }
 
 impl Recorder {
-    fn new(n: usize) -> Self {
+    fn new(n: usize, watch: CaptureWatch) -> Self {
         Self {
             samples: Vec::with_capacity(n),
             palm_force_on_bar: Vec::with_capacity(n),
             max_pos: 0.0,
             max_rot: 0.0,
+            watch,
+            capture_lost: None,
         }
     }
 
@@ -332,6 +350,7 @@ impl Recorder {
         let f = &mut sys.forcing;
         let (angles, rates, accels) = f.anatomical(astro, &y[..nq], &y[nq..], &qdd);
         let last = f.last.as_ref().expect("the forcing ran in evaluate");
+        let guides = [(&last.contact[0]).into(), (&last.contact[1]).into()];
         let mut hand = HandSample::commanded(&last.hand);
         hand.received = left + right;
         self.samples.push(Sample {
@@ -347,6 +366,9 @@ impl Recorder {
         let e = sys.closure_error(&y[..nq]);
         self.max_pos = self.max_pos.max(e.position);
         self.max_rot = self.max_rot.max(e.rotation);
+        if let Some(loss) = self.watch.observe(t, guides) {
+            self.capture_lost = Some(loss);
+        }
         Ok(())
     }
 }

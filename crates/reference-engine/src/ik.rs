@@ -51,6 +51,7 @@ impl Default for IkSettings {
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointSprings {
     pub q_bias: DVector<f64>,
+    /// `w_j k_j`: eq. 6 stiffness times the joint's posture-rule weight, N m/rad.
     pub stiffness: DVector<f64>,
     pub lower: DVector<f64>,
     pub upper: DVector<f64>,

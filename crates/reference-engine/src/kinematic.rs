@@ -3,10 +3,12 @@
 //! output instant.
 //!
 //! # Arm extension
-//! The hand-force law needs e = |wheel centre - shoulder midpoint| and its rate inside the ODE. We
-//! take the shoulder midpoint **fixed at its place in the initial (t = 0) IK posture**, so the ODE of
-//! the two bodies is closed and does not wait on the IK; the IK posture's own shoulder midpoint is
-//! recorded beside it (`e_ik`), and the run reports how far the two differ.
+//! The hand-force law needs e = |wheel centre - shoulder midpoint| and its rate inside the ODE. The
+//! posture is solved at each output instant and its shoulder midpoint, carried on with its velocity
+//! over the output interval, anchors e ([`Extension::Posture`], the default), so the ODE of the two
+//! bodies stays closed over each interval. [`Extension::InitialShoulders`] keeps the t = 0
+//! posture's shoulder midpoint fixed instead. The IK posture's own e is recorded beside the law's
+//! (`e_ik`), and the run reports how far the two differ.
 
 use multibody::integrator::{Dopri5, Dopri5Workspace, IntegrateError, Rk4, Rk4Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -17,7 +19,7 @@ use crate::ik::{IkError, IkSettings};
 use crate::laws::Laws;
 use crate::posture::{BarMotion, Posture, PostureSolver};
 use crate::rigid_body::{BodyState, MassProperties, BODY_STATE_LEN};
-use task_physics::{ContactSample, HandSample, TaskForces, Trajectory};
+use task_physics::{CaptureLoss, CaptureWatch, ContactSample, HandSample, TaskForces, Trajectory};
 
 /// Step budget of the adaptive integrator: the default 8 s run takes ~1200 steps, so 200 000 only
 /// stops a run that has gone stiff or runaway (and says at what time) within a second or two instead
@@ -47,13 +49,27 @@ impl Integrator {
     }
 }
 
+/// Where the arm extension e of eq. 4 is measured from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Extension {
+    /// The shoulder midpoint of the posture solved at each output instant, carried on with its
+    /// velocity to the next (the default: one e per run, the solved posture's own).
+    Posture,
+    /// The shoulder midpoint of the t = 0 posture, fixed (a comparison option: e then differs
+    /// from the solved posture's own shoulder-to-wheel distance by what the torso moves).
+    InitialShoulders,
+}
+
 /// How to run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct KinematicSettings {
     pub integrator: Integrator,
     pub ik: IkSettings,
-    /// Solve the posture at every output instant (off for fast calibration runs).
+    /// Record the posture at every output instant (off for fast calibration runs; with
+    /// [`Extension::Posture`] it is solved, and recorded, anyway).
     pub posture: bool,
+    /// Where e is measured from.
+    pub extension: Extension,
     /// Stop after this time even if `sim.duration` is longer (s).
     pub stop_at: Option<f64>,
 }
@@ -64,6 +80,7 @@ impl KinematicSettings {
             integrator: Integrator::from_scenario(s),
             ik: IkSettings::default(),
             posture: true,
+            extension: Extension::Posture,
             stop_at: None,
         }
     }
@@ -95,6 +112,9 @@ pub struct KinematicRun {
     pub shoulder_midpoint: Vector3<f64>,
     pub bar_mass: MassProperties,
     pub satellite_mass: MassProperties,
+    /// Where the capture was lost ([`CaptureWatch`] at the output instants): the run's last sample
+    /// is that instant.
+    pub capture_lost: Option<CaptureLoss>,
 }
 
 /// Why a run failed.
@@ -159,6 +179,17 @@ pub fn initial_state(s: &Scenario, bar_position0: Vector3<f64>) -> [f64; STATE_L
 }
 
 /// Runs the kinematic coupling. `progress(t)` is called at every output instant.
+///
+/// With [`Extension::Posture`] an instant where no posture holds the palms on the wheel ends the
+/// run as a [`task_physics::LossCause::NoPosture`] loss (that instant is not recorded); with the
+/// fixed-shoulder extension a failed posture solve is an error.
+///
+/// The run goes one output interval at a time. At each output instant the posture is solved at the
+/// bar's pose and twist; with [`Extension::Posture`] its shoulder midpoint, carried on with its
+/// velocity, anchors the arm extension e of eq. 4 over the next interval (rapier's
+/// `ExtensionSource::Posture` is the same rule), so e is the solved posture's own shoulder-to-wheel
+/// distance. The instant is then recorded (with the posture's accelerations), checked for the loss
+/// of the capture ([`CaptureWatch`]), and the run stops at a loss.
 pub fn run(
     s: &Scenario,
     settings: &KinematicSettings,
@@ -171,18 +202,19 @@ pub fn run(
     let mut y = initial_state(s, posture.bar_position0);
     // The t = 0 posture puts the palms on the rim; its shoulder midpoint anchors e.
     let bar0 = BodyState::read(&y[..BODY_STATE_LEN]);
-    let p0 = posture.solve(
-        0.0,
-        &BarMotion {
-            state: bar0,
-            acceleration: Vector3::zeros(),
-            angular_acceleration: Vector3::zeros(),
-        },
-    )?;
+    let at_rest = |state: BodyState| BarMotion {
+        state,
+        acceleration: Vector3::zeros(),
+        angular_acceleration: Vector3::zeros(),
+    };
+    let p0 = posture.solve(0.0, &at_rest(bar0))?;
     let shoulder_midpoint = p0.shoulder_midpoint;
     posture.reset(p0.q.clone(), p0.lambda.clone());
     let laws = Laws::new(s, shoulder_midpoint);
     let mut sys = BarSatellite::new(bar_mp, sat_mp, laws);
+    // Without the posture's shoulders in the loop the posture is solved only when recorded.
+    let follow_shoulders = settings.extension == Extension::Posture;
+    let solve_posture = settings.posture || follow_shoulders;
 
     let duration = settings
         .stop_at
@@ -192,62 +224,97 @@ pub fn run(
         .map(|i| i as f64 * s.sim.output_interval)
         .collect();
     let e_initial = sys.kinetic_energy(&y);
-    let mut states: Vec<(f64, [f64; STATE_LEN])> = Vec::with_capacity(t_out.len());
-    let mut record = |_: usize, t: f64, y: &[f64]| {
-        let mut a = [0.0; STATE_LEN];
-        a.copy_from_slice(y);
-        states.push((t, a));
-    };
-    let stats = match settings.integrator {
-        Integrator::Adaptive(d) => {
-            let mut ws = Dopri5Workspace::new(STATE_LEN);
-            d.integrate(&mut sys, &mut ws, 0.0, &mut y, &t_out, &mut record)?
+    let mut stats = multibody::integrator::Stats::default();
+    let mut dopri_ws = Dopri5Workspace::new(STATE_LEN);
+    let mut rk4_ws = Rk4Workspace::new(STATE_LEN);
+    let mut samples = Vec::with_capacity(t_out.len());
+    let mut watch = CaptureWatch::new(&s.contact);
+    let mut capture_lost = None;
+    for (i, &t) in t_out.iter().enumerate() {
+        if i > 0 {
+            let segment = &t_out[i..=i];
+            let st = match settings.integrator {
+                Integrator::Adaptive(d) => d.integrate(
+                    &mut sys,
+                    &mut dopri_ws,
+                    t_out[i - 1],
+                    &mut y,
+                    segment,
+                    |_, _, _| {},
+                )?,
+                Integrator::Rk4(r) => r.integrate(
+                    &mut sys,
+                    &mut rk4_ws,
+                    t_out[i - 1],
+                    &mut y,
+                    segment,
+                    |_, _, _| {},
+                )?,
+            };
+            stats.accepted += st.accepted;
+            stats.rejected += st.rejected;
+            stats.evaluations += st.evaluations;
         }
-        Integrator::Rk4(r) => {
-            let mut ws = Rk4Workspace::new(STATE_LEN);
-            r.integrate(&mut sys, &mut ws, 0.0, &mut y, &t_out, &mut record)?
-        }
-    };
-
-    let mut samples = Vec::with_capacity(states.len());
-    for (t, y) in &states {
-        let energy = sys.kinetic_energy(y);
+        let energy = sys.kinetic_energy(&y);
         let limit = ENERGY_BLOW_UP_FACTOR * e_initial.max(f64::MIN_POSITIVE);
         // NaN energy counts as a blow-up too.
         if energy.is_nan() || energy > limit {
             return Err(RunError::EnergyBlowUp {
-                t: *t,
+                t,
                 energy,
                 limit,
                 factor: ENERGY_BLOW_UP_FACTOR,
                 initial: e_initial,
             });
         }
-        let mut dy = [0.0; STATE_LEN];
-        use multibody::integrator::OdeSystem;
-        sys.derivative(*t, y, &mut dy);
-        let laws = sys.laws.last.expect("the derivative evaluates the laws");
-        let (_, w_sat) = sys.wrenches(*t, y);
         let bar = BodyState::read(&y[..BODY_STATE_LEN]);
         let satellite = BodyState::read(&y[BODY_STATE_LEN..]);
+        if follow_shoulders {
+            // The posture at the bar's pose and twist (its position and rates do not depend on
+            // the bar's acceleration): its shoulders anchor e from this instant on. Where none
+            // holds the palms on the wheel the hands have lost the bar: the attempt is over.
+            match posture.solve(t, &at_rest(bar)) {
+                Ok(p) => {
+                    sys.laws
+                        .follow_shoulders(t, p.shoulder_midpoint, p.shoulder_midpoint_velocity)
+                }
+                Err(_) => {
+                    capture_lost = Some(CaptureLoss::no_posture(t));
+                    break;
+                }
+            }
+        }
+        let mut dy = [0.0; STATE_LEN];
+        use multibody::integrator::OdeSystem;
+        sys.derivative(t, &y, &mut dy);
+        let laws = sys.laws.last.expect("the derivative evaluates the laws");
+        let (_, w_sat) = sys.wrenches(t, &y);
+        // The attempt is over once a guide is past the ring face outside the mouth: this instant
+        // is recorded like any other, then the run stops (nothing holds the bar any more).
+        capture_lost = watch.observe(t, [(&laws.left).into(), (&laws.right).into()]);
         let bar_acceleration = Vector3::new(dy[7], dy[8], dy[9]);
         let bar_angular_acceleration = Vector3::new(dy[10], dy[11], dy[12]);
-        let (post, e_ik) = if settings.posture {
-            let p = posture.solve(
-                *t,
-                &BarMotion {
-                    state: bar,
-                    acceleration: bar_acceleration,
-                    angular_acceleration: bar_angular_acceleration,
-                },
-            )?;
+        let (post, e_ik) = if solve_posture {
+            let motion = BarMotion {
+                state: bar,
+                acceleration: bar_acceleration,
+                angular_acceleration: bar_angular_acceleration,
+            };
+            let p = match posture.solve(t, &motion) {
+                Ok(p) => p,
+                Err(_) if follow_shoulders => {
+                    capture_lost.get_or_insert(CaptureLoss::no_posture(t));
+                    break;
+                }
+                Err(e) => return Err(e.into()),
+            };
             let e = (bar.point_world(&s.bar.wheel_centre_body) - p.shoulder_midpoint).norm();
             (Some(p), Some(e))
         } else {
             (None, None)
         };
         samples.push(Sample {
-            t: *t,
+            t,
             bar,
             satellite,
             bar_acceleration,
@@ -257,7 +324,10 @@ pub fn run(
             posture: post,
             e_ik,
         });
-        progress(*t);
+        progress(t);
+        if capture_lost.is_some() {
+            break;
+        }
     }
     Ok(KinematicRun {
         samples,
@@ -266,6 +336,7 @@ pub fn run(
         shoulder_midpoint,
         bar_mass: bar_mp,
         satellite_mass: sat_mp,
+        capture_lost,
     })
 }
 

@@ -1,5 +1,6 @@
 //! The task laws of `task-physics` (eqs. 1-5, shared with the rapier engine) as the loads of the
-//! bar + satellite ODE, with the arm extension measured from a fixed shoulder midpoint.
+//! bar + satellite ODE, with the arm extension measured from a shoulder midpoint that moves
+//! linearly in time (fixed when its velocity is zero).
 
 use nalgebra::Vector3;
 use scenario::Scenario;
@@ -12,8 +13,13 @@ use crate::rigid_body::BodyState;
 #[derive(Clone, Debug)]
 pub struct Laws<'s> {
     pub scenario: &'s Scenario,
-    /// Shoulder midpoint (world, m), fixed: e is measured from it and its velocity is zero.
+    /// Shoulder midpoint (world, m) at `shoulder_time`: e is measured from
+    /// `shoulder_midpoint + shoulder_velocity (t - shoulder_time)`.
     pub shoulder_midpoint: Vector3<f64>,
+    /// Its velocity, m/s (zero: fixed).
+    pub shoulder_velocity: Vector3<f64>,
+    /// When `shoulder_midpoint` was taken, s.
+    pub shoulder_time: f64,
     /// Contact law on (off for the free-spin test).
     pub contact_enabled: bool,
     /// Hand forces on (off for the conservation tests).
@@ -27,27 +33,32 @@ impl<'s> Laws<'s> {
         Laws {
             scenario,
             shoulder_midpoint,
+            shoulder_velocity: Vector3::zeros(),
+            shoulder_time: 0.0,
             contact_enabled: true,
             hands_enabled: true,
             last: None,
         }
     }
 
-    /// All task forces at a state.
-    pub fn evaluate(&self, bar: &BodyState, satellite: &BodyState) -> TaskForces {
-        task_forces(
-            self.scenario,
-            bar,
-            satellite,
-            &self.shoulder_midpoint,
-            &Vector3::zeros(),
-        )
+    /// Anchors e at the shoulder midpoint `midpoint` (world, m) moving at `velocity` (m/s) from
+    /// time `t` (s) on.
+    pub fn follow_shoulders(&mut self, t: f64, midpoint: Vector3<f64>, velocity: Vector3<f64>) {
+        self.shoulder_time = t;
+        self.shoulder_midpoint = midpoint;
+        self.shoulder_velocity = velocity;
+    }
+
+    /// All task forces at a state at time `t` (s).
+    pub fn evaluate(&self, t: f64, bar: &BodyState, satellite: &BodyState) -> TaskForces {
+        let mid = self.shoulder_midpoint + self.shoulder_velocity * (t - self.shoulder_time);
+        task_forces(self.scenario, bar, satellite, &mid, &self.shoulder_velocity)
     }
 }
 
 impl TaskLoads for Laws<'_> {
-    fn loads(&mut self, _t: f64, bar: &BodyState, satellite: &BodyState, loads: &mut Loads) {
-        let tf = self.evaluate(bar, satellite);
+    fn loads(&mut self, t: f64, bar: &BodyState, satellite: &BodyState, loads: &mut Loads) {
+        let tf = self.evaluate(t, bar, satellite);
         if self.contact_enabled {
             for c in [&tf.left, &tf.right] {
                 if c.in_contact {

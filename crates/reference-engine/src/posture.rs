@@ -52,8 +52,9 @@ pub struct Posture {
     pub qddot: DVector<f64>,
     /// Constraint multipliers (the closure loads of the spring energy, rows as the constraints).
     pub lambda: DVector<f64>,
-    /// Shoulder midpoint (world, m).
+    /// Shoulder midpoint (world, m) and its velocity (m/s).
     pub shoulder_midpoint: Vector3<f64>,
+    pub shoulder_midpoint_velocity: Vector3<f64>,
     pub report: IkReport,
 }
 
@@ -147,7 +148,8 @@ impl PostureSolver {
         for (ji, j) in a.joints.iter().enumerate() {
             let o = a.dof_offset(ji);
             for d in 0..j.kind.n_dof() {
-                stiffness[o + d] = j.stiffness;
+                // The posture rule's weight picks which joints take the motion (Joint::posture_weight).
+                stiffness[o + d] = j.stiffness * j.posture_weight;
                 lower[o + d] = j.limits[d].0;
                 upper[o + d] = j.limits[d].1;
             }
@@ -493,6 +495,8 @@ impl PostureSolver {
         }
         let (qdot, lambda_dot) = kkt_solve(self, &DVector::zeros(n), &tw);
         let jdot_qdot = self.bias_acceleration(&q, &qdot);
+        // The placements are at `q` again (the RNEA pass above): the shoulders' velocity.
+        let shoulder_midpoint_velocity = self.shoulder_midpoint_velocity(&qdot);
         // Second directional derivative of G along (qdot, lambda_dot), by a central second difference.
         let h = D2G_STEP / qdot.norm().max(lambda_dot.norm() * 1e-2).max(1e-12);
         let gp = self.lagrangian_gradient(&(&q + &qdot * h), &(&lambda + &lambda_dot * h));
@@ -508,8 +512,27 @@ impl PostureSolver {
             qddot,
             lambda,
             shoulder_midpoint,
+            shoulder_midpoint_velocity,
             report,
         })
+    }
+
+    /// Velocity of the shoulder midpoint (world, m/s) for the angle rates `qdot` (rad/s), at the
+    /// placements of the last kinematics call: half the sum of the two shoulder frames' linear
+    /// Jacobian rows times the generalised velocity.
+    fn shoulder_midpoint_velocity(&mut self, qdot: &DVector<f64>) -> Vector3<f64> {
+        let v = match &self.angle_to_v {
+            None => qdot.clone(),
+            Some(m) => m * qdot,
+        };
+        let frames = self.astronaut.frames;
+        let mut out = Vector3::zeros();
+        for f in [frames.left_shoulder, frames.right_shoulder] {
+            frame_jacobian(&self.astronaut.model, &self.ws, f, &mut self.jac_frame);
+            let jv = &self.jac_frame * &v;
+            out += Vector3::new(jv[3], jv[4], jv[5]) * 0.5;
+        }
+        out
     }
 
     /// Solves with the last dense factorisation.

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::published::{Published, PublishedError, PublishedValue};
-use crate::summary::{PeakTorque, Summary};
+use crate::summary::{BodyRates, PeakTorque, Summary, TorqueParts};
 
 /// The physical constants the momentum budget needs, taken from the scenario (never literals here).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -58,6 +58,8 @@ pub struct Row {
     pub difference: Option<f64>,
     /// Where the paper is inconsistent, or how our number is defined.
     pub note: String,
+    /// Our value in a second run (see [`Comparison::second`]), if one was added.
+    pub ours_second: Option<Ours>,
 }
 
 /// The full comparison.
@@ -65,6 +67,8 @@ pub struct Row {
 pub struct Comparison {
     pub rows: Vec<Row>,
     pub budget: MomentumBudget,
+    /// What the second column of ours is (e.g. "s = -1"), if one was added.
+    pub second: Option<String>,
 }
 
 /// The quantity names of `published.json` that this crate knows how to compute. A test checks that
@@ -190,8 +194,9 @@ pub fn compare(
             ),
             "contact end time" => (
                 fmt_opt(s.contact.last),
-                match s.contact.last {
-                    Some(t) if (t - s.duration).abs() < 1e-9 => "ours: still in contact at the end of the run".into(),
+                match (&s.capture_lost, s.contact.last) {
+                    (Some(lost), _) => format!("ours: capture lost at {:.2} s ({})", lost.time, lost.describe()),
+                    (None, Some(t)) if (t - s.duration).abs() < 1e-9 => "ours: still in contact at the end of the run".into(),
                     _ => String::new(),
                 },
             ),
@@ -215,14 +220,8 @@ pub fn compare(
                 "the paper is inconsistent: 6.02 deg/s here, 1 rpm = 6.00 deg/s in Methods (we start at 1 rpm)".into(),
             ),
             "satellite final spin (roll) rate" => (Ours::Number(s.satellite.rates_final.roll), budget_note.clone()),
-            "satellite imparted yaw rate" => (
-                Ours::Number(s.satellite.rates_final.yaw),
-                "world-frame rate about Y at the end".into(),
-            ),
-            "satellite imparted pitch rate" => (
-                Ours::Number(s.satellite.rates_final.pitch),
-                "world-frame rate about Z at the end".into(),
-            ),
+            "satellite imparted yaw rate" => body_rate(s, |b| b.yaw, "y"),
+            "satellite imparted pitch rate" => body_rate(s, |b| b.pitch, "z"),
             "shoulder Z-axis rotation, settled" => (
                 joints(s, |j| j.settled_shoulder_pitch.left),
                 joint_note(s, |j| (j.settled_shoulder_pitch, j.initial_shoulder_pitch)),
@@ -238,7 +237,10 @@ pub fn compare(
             "max deviation of other body joints from start" => (
                 joints(s, |j| j.max_other_deviation),
                 match &s.joints {
-                    Some(j) => format!("upper bound; ours: {}", j.max_other_deviation_dof),
+                    Some(j) => format!(
+                        "upper bound; ours: {}; lower body and torso: {:.2} deg ({})",
+                        j.max_other_deviation_dof, j.max_lower_body_deviation, j.max_lower_body_deviation_dof
+                    ),
                     None => String::new(),
                 },
             ),
@@ -255,15 +257,15 @@ pub fn compare(
                     None => String::new(),
                 },
             ),
-            "peak left ankle torque" => (torque(s, |t| &t.left_ankle), peak_note(s, |t| &t.left_ankle)),
-            "peak left knee torque" => (torque(s, |t| &t.left_knee), peak_note(s, |t| &t.left_knee)),
-            "peak left hip torque" => (torque(s, |t| &t.left_hip), peak_note(s, |t| &t.left_hip)),
+            "peak left ankle torque" => (torque(s, |t| &t.left_ankle), parts_note(s, |p| &p.left_ankle)),
+            "peak left knee torque" => (torque(s, |t| &t.left_knee), parts_note(s, |p| &p.left_knee)),
+            "peak left hip torque" => (torque(s, |t| &t.left_hip), parts_note(s, |p| &p.left_hip)),
             "peak upper-body torque (left shoulder)" => (
                 torque(s, |t| &t.left_shoulder),
                 match &s.torques {
                     Some(t) => format!(
                         "{}; largest upper-body peak: {} {:.2} N m",
-                        peak_note(s, |t| &t.left_shoulder),
+                        parts_note(s, |p| &p.left_shoulder),
                         t.upper_body.dof,
                         t.upper_body.value
                     ),
@@ -296,9 +298,34 @@ pub fn compare(
             ours,
             difference,
             note,
+            ours_second: None,
         });
     }
-    Ok(Comparison { rows, budget })
+    Ok(Comparison {
+        rows,
+        budget,
+        second: None,
+    })
+}
+
+/// A transverse rate row: the body-frame component at the end of contact (it stays put there,
+/// while world-frame components rotate with the spin), with magnitude and phase in the note.
+fn body_rate(s: &Summary, pick: impl Fn(&BodyRates) -> f64, axis: &str) -> (Ours, String) {
+    match &s.satellite.body_rates_end_of_contact {
+        Some(b) => (
+            Ours::Number(pick(b)),
+            format!(
+                "body-frame rate about {axis} at the end of contact ({:.2} s); transverse {:.4} deg/s at \
+                 phase {:.1} deg (end of run: {:.4} deg/s at {:.1} deg)",
+                b.time,
+                b.transverse,
+                b.transverse_phase,
+                s.satellite.body_rates_final.transverse,
+                s.satellite.body_rates_final.transverse_phase
+            ),
+        ),
+        None => (Ours::Missing("no contact".into()), String::new()),
+    }
 }
 
 fn joint_note(
@@ -317,38 +344,90 @@ fn joint_note(
     }
 }
 
-fn peak_note(s: &Summary, pick: impl Fn(&crate::summary::TorqueSummary) -> &PeakTorque) -> String {
-    match &s.torques {
-        Some(t) => {
-            let p = pick(t);
-            format!("{} at {:.2} s", p.dof, p.time)
-        }
-        None => String::new(),
+/// Where the total peak sits, and the static (loads alone) and inertial parts' peaks of the same
+/// joint, over the run and inside force-carrying contact.
+fn parts_note(s: &Summary, pick: impl Fn(&TorqueParts) -> &PeakTorque) -> String {
+    let Some(t) = &s.torques else {
+        return String::new();
+    };
+    let p = t.total();
+    let total = pick(&p);
+    let mut note = format!("{} at {:.2} s", total.dof, total.time);
+    if let (Some(st), Some(inert)) = (&t.static_part, &t.inertial) {
+        note += &format!(
+            "; static {:.2}, inertial {:.2} N m",
+            pick(st).value,
+            pick(inert).value
+        );
     }
+    if let Some(c) = &t.in_contact {
+        note += &format!("; in contact: total {:.2}", pick(&c.total).value);
+        if let (Some(st), Some(inert)) = (&c.static_part, &c.inertial) {
+            note += &format!(
+                ", static {:.2}, inertial {:.2}",
+                pick(st).value,
+                pick(inert).value
+            );
+        }
+    }
+    note
 }
 
 impl Comparison {
+    /// Adds `other`'s values (the same table for a second run, e.g. the damped hand-law sign) as a
+    /// second column of ours labelled `label`; rows are matched by quantity.
+    pub fn add_second(&mut self, label: &str, other: &Comparison) {
+        self.second = Some(label.to_string());
+        for row in &mut self.rows {
+            row.ours_second = other
+                .rows
+                .iter()
+                .find(|o| o.quantity == row.quantity)
+                .map(|o| o.ours.clone());
+        }
+    }
+
     /// The table as fixed-width text for the terminal.
     pub fn to_text(&self) -> String {
+        let show = |o: &Ours| match o {
+            Ours::Number(v) => format_number(*v),
+            Ours::Text(t) => t.clone(),
+            Ours::Missing(why) => format!("n/a ({why})"),
+        };
         let mut out = String::new();
-        out.push_str(&format!(
-            "{:<58} {:>16} {:>12} {:>10}  {}\n",
-            "quantity [unit]", "published", "ours", "diff", "note"
-        ));
+        match &self.second {
+            None => out.push_str(&format!(
+                "{:<58} {:>16} {:>12} {:>10}  {}\n",
+                "quantity [unit]", "published", "ours", "diff", "note"
+            )),
+            Some(label) => out.push_str(&format!(
+                "{:<58} {:>16} {:>12} {:>10} {:>12}  {}\n",
+                "quantity [unit]",
+                "published",
+                "ours",
+                "diff",
+                format!("ours, {label}"),
+                "note"
+            )),
+        }
         for r in &self.rows {
             let name = match &r.unit {
                 Some(u) => format!("{} [{}]", r.quantity, u),
                 None => r.quantity.clone(),
             };
-            let ours = match &r.ours {
-                Ours::Number(v) => format_number(*v),
-                Ours::Text(t) => t.clone(),
-                Ours::Missing(why) => format!("n/a ({why})"),
-            };
+            let ours = show(&r.ours);
             let diff = r.difference.map(format_number).unwrap_or_default();
             let published = r.published.display();
-            if ours.len() > 12 {
+            let second = match (&self.second, &r.ours_second) {
+                (None, _) => None,
+                (Some(_), Some(o)) => Some(show(o)),
+                (Some(_), None) => Some(String::new()),
+            };
+            if ours.len() > 12 || second.as_ref().is_some_and(|s| s.len() > 12) {
                 out.push_str(&format!("{name:<58} {published:>16} {ours}\n"));
+                if let Some(s2) = &second {
+                    out.push_str(&format!("{:<58} {:>16} {s2}\n", "", "second:"));
+                }
                 if !r.note.is_empty() {
                     out.push_str(&format!(
                         "{:<58} {:>16} {:>12} {:>10}  {}\n",
@@ -356,10 +435,16 @@ impl Comparison {
                     ));
                 }
             } else {
-                out.push_str(&format!(
-                    "{name:<58} {published:>16} {ours:>12} {diff:>10}  {}\n",
-                    r.note
-                ));
+                match &second {
+                    None => out.push_str(&format!(
+                        "{name:<58} {published:>16} {ours:>12} {diff:>10}  {}\n",
+                        r.note
+                    )),
+                    Some(s2) => out.push_str(&format!(
+                        "{name:<58} {published:>16} {ours:>12} {diff:>10} {s2:>12}  {}\n",
+                        r.note
+                    )),
+                }
             }
         }
         out

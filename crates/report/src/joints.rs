@@ -20,6 +20,9 @@ pub struct JointGroups {
     pub left_shoulder: String,
     /// The sacroiliac and every joint distal of the torso, in model order.
     pub upper_body: Vec<String>,
+    /// The lower body and torso: the sacroiliac and every joint that is not distal of the torso
+    /// (ankles, knees, hips), in model order.
+    pub lower_body: Vec<String>,
     /// Fig. 3 dof per side (left, right): shoulder, elbow and wrist pitch.
     pub shoulder_pitch: [String; 2],
     pub elbow_pitch: [String; 2],
@@ -70,6 +73,14 @@ impl JointGroups {
             })
             .map(|j| j.name.clone())
             .collect();
+        let lower_body = joints
+            .iter()
+            .filter(|j| {
+                Some(j.name.as_str()) == sacroiliac.map(|s| s.name.as_str())
+                    || !upper_segments.contains(&j.parent.as_str())
+            })
+            .map(|j| j.name.clone())
+            .collect();
         let torso = sacroiliac.map(|s| s.child.as_str()).unwrap_or_default();
         let arm = |side: Side| {
             let shoulder = joints.iter().find(|j| j.side == side && j.parent == torso);
@@ -87,6 +98,7 @@ impl JointGroups {
             left_hip: name(hip),
             left_shoulder: name(l[0]),
             upper_body,
+            lower_body,
             shoulder_pitch: [pitch(l[0]), pitch(r[0])],
             elbow_pitch: [pitch(l[1]), pitch(r[1])],
             wrist_pitch: [pitch(l[2]), pitch(r[2])],

@@ -24,6 +24,8 @@ pub struct RunSeries {
     /// Satellite CoM velocity, angular velocity, and the total force on it (N).
     pub satellite_velocity: Vec<[f64; 3]>,
     pub satellite_omega: Vec<[f64; 3]>,
+    /// Satellite angular velocity in its body frame (x = spin axis), rad/s (empty: not recorded).
+    pub satellite_omega_body: Vec<[f64; 3]>,
     pub satellite_force: Vec<[f64; 3]>,
     pub satellite_mass: f64,
     /// Per side, a continuous signal that is positive exactly while that v-guide is in contact (m);
@@ -47,11 +49,16 @@ pub struct RunSeries {
     /// Joint torques (N m) per sample in `torque_dof_names` order, and how the leg loop was resolved.
     pub torque_dof_names: Vec<String>,
     pub torques: Vec<Vec<f64>>,
+    /// The static part of `torques` (same postures, rates and accelerations zero), same shape;
+    /// empty when not computed.
+    pub torques_static: Vec<Vec<f64>>,
     pub torque_method: String,
     /// The joints the summary reports by role, from the scenario's joint list.
     #[serde(default)]
     pub joints: JointGroups,
     pub orbit: Option<OrbitSummary>,
+    /// Where the capture was lost, if it was (the run ends there).
+    pub capture_lost: Option<CaptureLostSummary>,
 }
 
 /// What a trajectory does not carry: names, and the two constants the summary needs.
@@ -68,12 +75,17 @@ pub struct SeriesMeta {
     pub arm_extension_method: String,
     /// The joints the summary reports by role ([`JointGroups::from_astronaut`]).
     pub joints: JointGroups,
+    /// The scenario's capture-loss rule (`task_physics::CaptureWatch::new(&scenario.contact)`),
+    /// run over the samples; `None` records no loss.
+    pub capture_watch: Option<task_physics::CaptureWatch>,
 }
 
 impl RunSeries {
-    /// The series of a recorded trajectory (either engine). Contact boundaries are the interpolated
-    /// zero crossings of the penetration d_n (the task law's "in contact" is `d_n > 0`); bar angles
-    /// are relative to the first sample's orientation; joint columns are taken when finite.
+    /// The series of a recorded trajectory (either engine). Contacts are force-carrying contacts:
+    /// boundaries are the zero crossings of [`task_physics::ContactSample::carrying_indicator`]
+    /// (interpolated where the apex crosses the ring face); bar angles are relative to the first
+    /// sample's orientation; joint columns are taken when finite; the capture loss is the meta's
+    /// watch run over the samples.
     pub fn from_trajectory(traj: &task_physics::Trajectory, meta: &SeriesMeta) -> Self {
         let arr = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
         let mut r = RunSeries {
@@ -102,10 +114,14 @@ impl RunSeries {
             r.bar_ryp.push(ryp(&(q0_inv * s.bar.orientation)));
             r.satellite_velocity.push(arr(&s.satellite.velocity));
             r.satellite_omega.push(arr(&s.satellite.omega));
+            r.satellite_omega_body
+                .push(arr(&(s.satellite.orientation.inverse() * s.satellite.omega)));
             let f_sat = -(s.contact[0].force + s.contact[1].force);
             r.satellite_force.push(arr(&f_sat));
-            r.contact_indicator_left.push(s.contact[0].d_n);
-            r.contact_indicator_right.push(s.contact[1].d_n);
+            r.contact_indicator_left
+                .push(s.contact[0].carrying_indicator());
+            r.contact_indicator_right
+                .push(s.contact[1].carrying_indicator());
             r.normal_left.push(s.contact[0].f_n);
             r.normal_right.push(s.contact[1].f_n);
             r.hand_normal.push(s.hand.f_n);
@@ -113,6 +129,10 @@ impl RunSeries {
             if has_joints {
                 r.joint_angles.push(s.q.clone());
             }
+        }
+        if let Some(watch) = &meta.capture_watch {
+            r.capture_lost = task_physics::first_capture_loss(watch.clone(), &traj.samples)
+                .map(|(_, loss)| CaptureLostSummary::from_loss(&loss));
         }
         r
     }
@@ -135,19 +155,62 @@ fn range(v: impl Iterator<Item = f64>) -> [f64; 2] {
     })
 }
 
-fn peak(name: &str, t: &[f64], v: impl Iterator<Item = f64>) -> PeakTorque {
+/// Signed value of largest magnitude of `v` over the samples where `keep` holds.
+fn peak(
+    name: &str,
+    t: &[f64],
+    v: impl Iterator<Item = f64>,
+    keep: &dyn Fn(usize) -> bool,
+) -> PeakTorque {
     let mut best = PeakTorque {
         dof: name.to_string(),
         value: 0.0,
         time: t.first().copied().unwrap_or(0.0),
     };
     for (i, x) in v.enumerate() {
-        if x.abs() > best.value.abs() {
+        if keep(i) && x.abs() > best.value.abs() {
             best.value = x;
             best.time = t[i];
         }
     }
     best
+}
+
+/// Per-dof peaks of a torque history (rows = samples) over the samples where `keep` holds.
+fn peaks_of(
+    names: &[String],
+    t: &[f64],
+    rows: &[Vec<f64>],
+    keep: &dyn Fn(usize) -> bool,
+) -> Vec<PeakTorque> {
+    names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| peak(name, t, rows.iter().map(|r| r[k]), keep))
+        .collect()
+}
+
+/// The peaks of the joints the paper names, by role.
+fn parts_of(peaks: &[PeakTorque], g: &JointGroups) -> TorqueParts {
+    let of = |joint: &str| {
+        largest(
+            peaks
+                .iter()
+                .filter(|p| JointGroups::is_dof_of(&p.dof, joint)),
+        )
+    };
+    TorqueParts {
+        left_ankle: of(&g.left_ankle),
+        left_knee: of(&g.left_knee),
+        left_hip: of(&g.left_hip),
+        left_shoulder: of(&g.left_shoulder),
+        upper_body: largest(peaks.iter().filter(|p| {
+            g.upper_body
+                .iter()
+                .any(|u| JointGroups::is_dof_of(&p.dof, u))
+        })),
+        overall: largest(peaks.iter()),
+    }
 }
 
 fn largest<'a>(peaks: impl Iterator<Item = &'a PeakTorque>) -> PeakTorque {
@@ -286,7 +349,25 @@ impl RunSeries {
         };
         let vx0 = self.satellite_velocity[0][0];
         let vx1 = self.satellite_velocity[n - 1][0];
+        // Body-frame rates: recorded, or the world rates when the series carries no attitude.
+        let omega_body = if self.satellite_omega_body.len() == n {
+            &self.satellite_omega_body
+        } else {
+            &self.satellite_omega
+        };
+        let body_rates_at = |time: f64| -> BodyRates {
+            let i = t.partition_point(|&ti| ti < time).clamp(1, n - 1);
+            let w = if t[i] > t[i - 1] {
+                ((time - t[i - 1]) / (t[i] - t[i - 1])).clamp(0.0, 1.0)
+            } else {
+                1.0
+            };
+            let (a, b) = (omega_body[i - 1], omega_body[i]);
+            BodyRates::from_omega_body(time, &[0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * w))
+        };
         let satellite = SatelliteSummary {
+            body_rates_end_of_contact: last.map(body_rates_at),
+            body_rates_final: BodyRates::from_omega_body(t_end, &omega_body[n - 1]),
             final_velocity: self.satellite_velocity[n - 1],
             rates_initial: rates(&self.satellite_omega[0]),
             rates_final: rates(&self.satellite_omega[n - 1]),
@@ -408,15 +489,20 @@ impl RunSeries {
             let g = &self.joints;
             let mut max_dev = 0.0;
             let mut max_dof = String::from("none");
+            let mut max_lower = 0.0;
+            let mut max_lower_dof = String::from("none");
             for (k, name) in self.joint_dof_names.iter().enumerate() {
-                if g.fig3_dofs().any(|f| f == name) {
-                    continue;
-                }
+                let lower = g.lower_body.iter().any(|j| JointGroups::is_dof_of(name, j));
+                let other = !g.fig3_dofs().any(|f| f == name);
                 for row in &self.joint_angles {
                     let d = deg((row[k] - self.joint_angles[0][k]).abs());
-                    if d > max_dev {
+                    if other && d > max_dev {
                         max_dev = d;
                         max_dof = name.clone();
+                    }
+                    if lower && d > max_lower {
+                        max_lower = d;
+                        max_lower_dof = name.clone();
                     }
                 }
             }
@@ -430,6 +516,8 @@ impl RunSeries {
                 settled_wrist_pitch: pair(&settled, &g.wrist_pitch),
                 max_other_deviation: max_dev,
                 max_other_deviation_dof: max_dof,
+                max_lower_body_deviation: max_lower,
+                max_lower_body_deviation_dof: max_lower_dof,
                 max_ik_residual: self.ik_residual.iter().copied().fold(0.0, f64::max),
             })
         };
@@ -437,33 +525,43 @@ impl RunSeries {
         let torques = if self.torques.is_empty() {
             None
         } else {
-            let peaks: Vec<PeakTorque> = self
-                .torque_dof_names
-                .iter()
-                .enumerate()
-                .map(|(k, name)| peak(name, t, self.torques.iter().map(|r| r[k])))
-                .collect();
+            let names = &self.torque_dof_names;
             let g = &self.joints;
-            let of = |joint: &str| {
-                largest(
-                    peaks
-                        .iter()
-                        .filter(|p| JointGroups::is_dof_of(&p.dof, joint)),
-                )
+            let all = |_: usize| true;
+            let spans = &contact.overall;
+            let in_contact = |i: usize| spans.iter().any(|iv| t[i] >= iv.start && t[i] <= iv.end);
+            let has_static = self.torques_static.len() == self.torques.len();
+            let inertial: Vec<Vec<f64>> = if has_static {
+                self.torques
+                    .iter()
+                    .zip(&self.torques_static)
+                    .map(|(a, b)| a.iter().zip(b).map(|(x, y)| x - y).collect())
+                    .collect()
+            } else {
+                Vec::new()
             };
+            let peaks = peaks_of(names, t, &self.torques, &all);
+            let total = parts_of(&peaks, g);
+            let part = |rows: &[Vec<f64>], keep: &dyn Fn(usize) -> bool| {
+                has_static.then(|| parts_of(&peaks_of(names, t, rows, keep), g))
+            };
+            let contact_parts = (!spans.is_empty()).then(|| ContactTorques {
+                total: parts_of(&peaks_of(names, t, &self.torques, &in_contact), g),
+                static_part: part(&self.torques_static, &in_contact),
+                inertial: part(&inertial, &in_contact),
+            });
             Some(TorqueSummary {
-                left_ankle: of(&g.left_ankle),
-                left_knee: of(&g.left_knee),
-                left_hip: of(&g.left_hip),
-                left_shoulder: of(&g.left_shoulder),
-                upper_body: largest(peaks.iter().filter(|p| {
-                    g.upper_body
-                        .iter()
-                        .any(|u| JointGroups::is_dof_of(&p.dof, u))
-                })),
-                overall: largest(peaks.iter()),
+                left_ankle: total.left_ankle,
+                left_knee: total.left_knee,
+                left_hip: total.left_hip,
+                left_shoulder: total.left_shoulder,
+                upper_body: total.upper_body,
+                overall: total.overall,
                 peaks,
                 method: self.torque_method.clone(),
+                static_part: part(&self.torques_static, &all),
+                inertial: part(&inertial, &all),
+                in_contact: contact_parts,
             })
         };
 
@@ -480,6 +578,7 @@ impl RunSeries {
             joints,
             torques,
             orbit: self.orbit.clone(),
+            capture_lost: self.capture_lost.clone(),
         })
     }
 }

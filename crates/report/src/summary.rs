@@ -50,6 +50,41 @@ pub struct SatelliteSummary {
     pub mean_x_acceleration: f64,
     /// Peak X acceleration (largest total X force / mass), m/s^2.
     pub peak_x_acceleration: f64,
+    /// Angular velocity in the satellite's body frame at the end of the last contact (`None`
+    /// without contact), deg/s.
+    pub body_rates_end_of_contact: Option<BodyRates>,
+    /// Angular velocity in the satellite's body frame at the end of the run, deg/s.
+    pub body_rates_final: BodyRates,
+}
+
+/// The satellite's angular velocity in its body frame (x = spin axis), deg/s, with the transverse
+/// part as magnitude and phase.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyRates {
+    /// Time, s.
+    pub time: f64,
+    /// About body x (spin), y (yaw) and z (pitch), deg/s.
+    pub roll: f64,
+    pub yaw: f64,
+    pub pitch: f64,
+    /// `|(yaw, pitch)|`, deg/s.
+    pub transverse: f64,
+    /// `atan2(pitch, yaw)`, deg: where the transverse rate points in the body's y-z plane.
+    pub transverse_phase: f64,
+}
+
+impl BodyRates {
+    /// From a body-frame angular velocity (rad/s) at time `time` (s).
+    pub fn from_omega_body(time: f64, w: &[f64; 3]) -> Self {
+        BodyRates {
+            time,
+            roll: w[0].to_degrees(),
+            yaw: w[1].to_degrees(),
+            pitch: w[2].to_degrees(),
+            transverse: w[1].hypot(w[2]).to_degrees(),
+            transverse_phase: w[2].atan2(w[1]).to_degrees(),
+        }
+    }
 }
 
 /// The capture bar's outcome (Fig. 2). Angles are `R = Rx(roll) Ry(yaw) Rz(pitch)` of the bar frame
@@ -105,6 +140,10 @@ pub struct JointSummary {
     /// Largest deviation from the start of any joint dof other than shoulder/elbow/wrist pitch, deg.
     pub max_other_deviation: f64,
     pub max_other_deviation_dof: String,
+    /// Largest deviation from the start of the lower body and torso (ankles, knees, hips,
+    /// sacroiliac), deg, and its dof.
+    pub max_lower_body_deviation: f64,
+    pub max_lower_body_deviation_dof: String,
     /// Largest IK constraint residual over the run (palm/foot position), m.
     pub max_ik_residual: f64,
 }
@@ -132,6 +171,46 @@ pub struct TorqueSummary {
     pub overall: PeakTorque,
     /// How the leg loop was resolved.
     pub method: String,
+    /// The static part (the palm loads alone: the same postures with rates and accelerations
+    /// zero) and the inertial part (total - static), peaks over the whole run; `None` when the
+    /// static pass was not run.
+    pub static_part: Option<TorqueParts>,
+    pub inertial: Option<TorqueParts>,
+    /// The total, static and inertial peaks inside force-carrying contact (`None`: no contact).
+    pub in_contact: Option<ContactTorques>,
+}
+
+impl TorqueSummary {
+    /// The total torque's peaks as [`TorqueParts`].
+    pub fn total(&self) -> TorqueParts {
+        TorqueParts {
+            left_ankle: self.left_ankle.clone(),
+            left_knee: self.left_knee.clone(),
+            left_hip: self.left_hip.clone(),
+            left_shoulder: self.left_shoulder.clone(),
+            upper_body: self.upper_body.clone(),
+            overall: self.overall.clone(),
+        }
+    }
+}
+
+/// Peaks of one torque history (total, static or inertial part) for the joints the paper names.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TorqueParts {
+    pub left_ankle: PeakTorque,
+    pub left_knee: PeakTorque,
+    pub left_hip: PeakTorque,
+    pub left_shoulder: PeakTorque,
+    pub upper_body: PeakTorque,
+    pub overall: PeakTorque,
+}
+
+/// Torque peaks inside force-carrying contact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ContactTorques {
+    pub total: TorqueParts,
+    pub static_part: Option<TorqueParts>,
+    pub inertial: Option<TorqueParts>,
 }
 
 /// Hand forces (eqs. 4-5), N.
@@ -165,4 +244,45 @@ pub struct Summary {
     pub joints: Option<JointSummary>,
     pub torques: Option<TorqueSummary>,
     pub orbit: Option<OrbitSummary>,
+    /// Where the attempt ended because a v-guide missed the ring lip (`None`: it did not).
+    pub capture_lost: Option<CaptureLostSummary>,
+}
+
+/// The loss of the capture (see `task_physics::capture`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CaptureLostSummary {
+    /// s.
+    pub time: f64,
+    /// `left` or `right` v-guide, or `hands`.
+    pub side: String,
+    /// `left_mouth`, `passed_outside_mouth` or `no_posture`.
+    pub cause: String,
+}
+
+impl CaptureLostSummary {
+    /// From the watch's record.
+    pub fn from_loss(loss: &task_physics::CaptureLoss) -> Self {
+        CaptureLostSummary {
+            time: loss.time,
+            side: loss.side_name().into(),
+            cause: loss.cause.name().into(),
+        }
+    }
+
+    /// A phrase for the published table ("right v-guide: the v-guide passed ...").
+    pub fn describe(&self) -> String {
+        use task_physics::LossCause;
+        let cause = [
+            LossCause::LeftMouth,
+            LossCause::PassedOutsideMouth,
+            LossCause::NoPosture,
+        ]
+        .into_iter()
+        .find(|c| c.name() == self.cause);
+        match cause {
+            Some(LossCause::NoPosture) => LossCause::NoPosture.describe().to_string(),
+            Some(c) => format!("{} v-guide: {}", self.side, c.describe()),
+            None => format!("{}: {}", self.side, self.cause),
+        }
+    }
 }

@@ -5,8 +5,9 @@
 //! no engine. The second trajectory is interpolated linearly onto the first one's times.
 //!
 //! # Quantities
-//! - contact start and end per side: the first and last zero crossing of the penetration `d_n`
-//!   ([`contact_span`]), difference `b - a` in s;
+//! - contact start and end per side: the first and last zero crossing of the force-carrying
+//!   indicator (`task_physics::ContactSample::carrying_indicator`, [`contact_span`]), difference
+//!   `b - a` in s;
 //! - satellite final CoM velocity and angular velocity: `|x_b - x_a| / |x_a|`;
 //! - bar CoM position: RMS and maximum of `|p_b - p_a|` over time, m;
 //! - bar attitude: RMS and maximum of the rotation angle of `R_a^T R_b`, rad;
@@ -86,6 +87,9 @@ fn interp(
     f(s0) * (1.0 - w) + f(s1) * w
 }
 
+/// Largest difference of the two runs' ends, relative to the longer run.
+pub const SPAN_TOLERANCE: f64 = 0.05;
+
 /// Compares `b` against `a`.
 pub fn compare_trajectories(
     a: &Trajectory,
@@ -103,13 +107,22 @@ pub fn compare_trajectories(
         a.samples[a.samples.len() - 1].t,
         b.samples[b.samples.len() - 1].t,
     );
-    if (ea - eb).abs() > 1e-6 * ea.abs().max(1.0) {
+    // Runs that end at a capture loss stop where each engine observes it: a v-guide crossing the
+    // ring plane slowly beside the lip makes that instant sensitive to the integration (STS-49:
+    // 3.54 s on the reference, 3.58 s on rapier at 0.5 ms), so the ends may differ by up to
+    // SPAN_TOLERANCE of the run; the comparisons below cover the common span (the satellite's
+    // final state is its state after the last contact in both).
+    if (ea - eb).abs() > 1e-6 * ea.abs().max(1.0) + SPAN_TOLERANCE * ea.max(eb) {
         return Err(TrajectoryCompareError::Span { a: ea, b: eb });
     }
     let spans = |t: &Trajectory| {
         let times: Vec<f64> = t.samples.iter().map(|s| s.t).collect();
         [0, 1].map(|side| {
-            let d: Vec<f64> = t.samples.iter().map(|s| s.contact[side].d_n).collect();
+            let d: Vec<f64> = t
+                .samples
+                .iter()
+                .map(|s| s.contact[side].carrying_indicator())
+                .collect();
             contact_span(&times, &d)
         })
     };

@@ -77,6 +77,18 @@ pub fn write_all(r: &RunSeries, extra: &ExtraSeries, dir: &Path) -> Result<()> {
                 series.push(line(label, t, y));
             }
         }
+        // The paper's settled values (Results: "stabilize around 80, 10, and -10 deg"), as flat
+        // lines over the last second for comparison.
+        if let (Some(&t0), Some(&t1)) = (t.first(), t.last()) {
+            let from = (t1 - 1.0).max(t0);
+            for (label, deg) in [
+                ("paper: shoulder 80", 80.0),
+                ("paper: elbow 10", 10.0),
+                ("paper: wrist -10", -10.0),
+            ] {
+                series.push(line(label, &[from, t1], vec![deg, deg]));
+            }
+        }
         let fig3 = Figure {
             stem: "fig3_joint_angles".into(),
             title: title("arm joint pitch (Z) angles, cf. paper Fig. 3"),

@@ -70,9 +70,9 @@ pub fn run(args: RecommendationsArgs) -> Result<()> {
 
     let mut report = format!(
         "The paper's recommendations, measured ({:?} engine, {:?} coupling, scenario {}).\n\
-         Assumptions: the published constants unless a variant changes them; the posture is not \
-         solved per output instant (it does not act back on the bar in the kinematic coupling); \
-         suit force threshold {threshold} N (paper, Conclusion).\n{}",
+         Assumptions: the published constants unless a variant changes them; the posture is \
+         solved at each output instant for the arm extension of eq. 4 (no joint torques); a run \
+         ends where the capture is lost; suit force threshold {threshold} N (paper, Conclusion).\n{}",
         rec.engine,
         rec.coupling,
         scenario_path.display(),

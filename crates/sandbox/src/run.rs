@@ -110,7 +110,24 @@ pub fn run(args: RunArgs) -> Result<()> {
         .summarize()
         .context("summarising the run")?;
     summary.orbit = orbit_summary(s);
-    let comparison = report::compare(&published, &summary, &budget_constants(s))?;
+    let mut comparison = report::compare(&published, &summary, &budget_constants(s))?;
+    // The paper prints eq. 4's C_d term with a sign that makes it anti-damping (the hand pulls
+    // back at times): the same run with the damped sign s = -1 is the table's second column.
+    let mut summary_damped = None;
+    if s.hand.c_d_sign > 0.0 {
+        let mut damped = s.clone();
+        damped.hand.c_d_sign = -1.0;
+        let second = engines::simulate(args.engine, &damped, &loaded.origin, &opts, &mut |_| {})
+            .context("the same run with the damped hand-law sign (hand.c_d_sign = -1)")?;
+        let mut sum = second
+            .series
+            .summarize()
+            .context("summarising the damped run")?;
+        sum.orbit = summary.orbit.clone();
+        let c = report::compare(&published, &sum, &budget_constants(&damped))?;
+        comparison.add_second("s = -1", &c);
+        summary_damped = Some(sum);
+    }
 
     let _ =
         writeln!(text,
@@ -169,6 +186,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         "scenario": loaded.origin,
         "overrides": args.set,
         "summary": summary,
+        "summary_damped_hand_law": summary_damped,
         "comparison": comparison,
         "samples": engine_run.trajectory.samples.len(),
         "diagnostics": engine_run.diagnostics,

@@ -176,6 +176,10 @@ pub struct Joint {
     pub initial: Vec<f64>,
     /// Eq. 7 stop limits (min, max), rad, one pair per dof, min <= max.
     pub limits: Vec<(f64, f64)>,
+    /// Weight of this joint's springs in the kinematic coupling's posture rule (dimensionless, > 0):
+    /// the inverse kinematics minimises `1/2 sum w_j k_j (q_j - q_b,j)^2` (plus the stops), so a
+    /// heavier joint moves less. It picks a posture only; the joint torques use `stiffness`.
+    pub posture_weight: f64,
 }
 
 /// The astronaut: 12 segments, 13 joints, 31 dof.
@@ -306,22 +310,77 @@ pub struct Contact {
     pub b_radial: f64,
     /// Coulomb friction coefficient.
     pub mu: f64,
-    /// |d_r| beyond which the radial spring does not act, m.
-    pub capture_range: f64,
+    /// The v-guide's mouth at the ring lip: where the guide holds the lip.
+    pub mouth: GuideMouth,
     /// Sliding speed below which friction is regularised (linear in speed), m/s.
     pub v_reg: f64,
-    /// Where the normal law acts.
+    /// Where the law acts.
     pub normal_gate: NormalGate,
+    /// The normal law's form.
+    pub model: ContactModel,
 }
 
-/// Where the unilateral normal law of eq. 2 acts.
+/// The mouth of a v-guide where it meets the ring lip.
+///
+/// Each v-guide is a V whose flanks open from the apex toward the ring (bar body +x) and spread
+/// radially (along bar z, the ring's radial direction at the guide). The ring lip, of radial
+/// thickness `lip_thickness`, is held while its mid-plane lies within
+/// [`GuideMouth::capture_range`] of the guide's axis; outside that the guide misses the lip.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuideMouth {
+    /// Half-width of the V's opening at the ring lip, m.
+    pub half_width: f64,
+    /// Half-angle of the V between a flank and the guide's axis, rad (0 < angle < pi/2).
+    pub flank_angle: f64,
+    /// Radial thickness of the ring lip, m (< 2 `half_width`).
+    pub lip_thickness: f64,
+}
+
+impl GuideMouth {
+    /// Largest radial deviation |d_r| of the lip's mid-plane from the guide's axis at which the
+    /// lip is inside the mouth, m: `half_width - lip_thickness / 2`.
+    pub fn capture_range(&self) -> f64 {
+        self.half_width - 0.5 * self.lip_thickness
+    }
+
+    /// Depth of the V from its apex to the mouth along the guide's axis, m:
+    /// `half_width / tan(flank_angle)`.
+    pub fn depth(&self) -> f64 {
+        self.half_width / self.flank_angle.tan()
+    }
+
+    /// The mouth test, the one both engines apply: the apex is past the ring face (`d_n > 0`, m)
+    /// and the lip is inside the mouth (`|d_r| <= capture_range`, m).
+    pub fn holds(&self, d_n: f64, d_r: f64) -> bool {
+        d_n > 0.0 && d_r.abs() <= self.capture_range()
+    }
+}
+
+/// Where the contact law of eqs. 2-3 acts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum NormalGate {
-    /// docs/model.md ("Contact law"), the default: whenever the apex is past the ring plane (d_n >
-    /// 0), whatever its radial deviation.
+    /// Only while the ring lip is inside the v-guide's mouth and the apex is past the ring face
+    /// ([`GuideMouth::holds`]): the physical setting and the default.
+    Mouth,
+    /// For comparison only: the normal law acts whenever the apex is past the ring plane
+    /// (d_n > 0), whatever its radial deviation (the radial spring still only inside the mouth).
+    /// Off-lip contacts then push the satellite through a guide that has missed the lip.
     Ungated,
-    /// Only while also |d_r| <= capture_range, i.e. while the v-guide still straddles the ring lip.
-    CaptureRange,
+}
+
+/// The form of the normal law (eq. 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactModel {
+    /// `F_n = max(0, K_n d_n + B_n d_n')`, the paper's law (default). The damper acts on the
+    /// approach speed at touch-down, so F_n steps from 0 to `B_n d_n'`.
+    Linear,
+    /// Hunt & Crossley (1975), damping proportional to penetration:
+    /// `F_n = max(0, K_n d_n (1 + 3/2 alpha d_n'))` (damping `3/2 alpha K_n d_n` as in Marhefka &
+    /// Orin 1999), continuous at touch-down; `alpha`, s/m, sets the restitution `~ 1 - alpha v`.
+    HuntCrossley {
+        /// s/m.
+        alpha: f64,
+    },
 }
 
 /// Hand force law constants (eqs. 4-5), SI.

@@ -82,11 +82,26 @@ pub struct RawContact {
     pub b_normal: Quantity<f64>,
     pub b_radial: Quantity<f64>,
     pub mu: Quantity<f64>,
-    pub capture_range: Quantity<f64>,
+    pub mouth: RawMouth,
     pub v_reg: Quantity<f64>,
-    /// Optional (absent: `"ungated"`, the default law of docs/model.md).
+    /// Optional (absent: `"mouth"`).
     #[serde(default)]
     pub normal_gate: Option<Choice>,
+    /// Optional (absent: `"linear"`, eq. 2 as printed).
+    #[serde(default)]
+    pub model: Option<Choice>,
+    /// Hunt-Crossley alpha, s/m; required only with `model = "hunt_crossley"`.
+    #[serde(default)]
+    pub hunt_crossley_alpha: Option<Quantity<f64>>,
+}
+
+/// The v-guide's mouth at the ring lip.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMouth {
+    pub half_width: Quantity<f64>,
+    pub flank_angle: Quantity<f64>,
+    pub lip_thickness: Quantity<f64>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -170,6 +185,9 @@ pub struct RawAstronaut {
     pub mass_properties: RawMassProperties,
     pub anthropometry: RawAnthropometry,
     pub k_stop: Quantity<f64>,
+    /// Optional posture-rule weights per joint type (absent: 1 for every joint).
+    #[serde(default)]
+    pub posture_weights: Option<Quantity<BTreeMap<String, f64>>>,
     pub joints: BTreeMap<String, RawJoint>,
 }
 

@@ -245,32 +245,95 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
 
     // Contact.
     let c = &raw.contact;
+    let m = &c.mouth;
+    let mouth = GuideMouth {
+        half_width: cx.scalar(&m.half_width, "contact.mouth.half_width", "m", Positive)?,
+        flank_angle: cx.scalar(&m.flank_angle, "contact.mouth.flank_angle", "deg", Positive)?,
+        lip_thickness: cx.scalar(
+            &m.lip_thickness,
+            "contact.mouth.lip_thickness",
+            "m",
+            Positive,
+        )?,
+    };
+    if m.flank_angle.value >= 90.0 {
+        return Err(cx.value_err(
+            "contact.mouth.flank_angle",
+            fmt_num(m.flank_angle.value),
+            "must be < 90 (the half-angle of a V that opens toward the ring)",
+        ));
+    }
+    if mouth.lip_thickness >= 2.0 * mouth.half_width {
+        return Err(cx.value_err(
+            "contact.mouth.lip_thickness",
+            fmt_num(m.lip_thickness.value),
+            format!(
+                "must be < twice `contact.mouth.half_width` = {} (the lip must fit in the mouth)",
+                2.0 * m.half_width.value
+            ),
+        ));
+    }
+    let k_normal = cx.scalar(&c.k_normal, "contact.k_normal", "N/m", Positive)?;
     let contact = Contact {
-        k_normal: cx.scalar(&c.k_normal, "contact.k_normal", "N/m", Positive)?,
+        k_normal,
         k_radial: cx.scalar(&c.k_radial, "contact.k_radial", "N/m", NonNegative)?,
         b_normal: cx.scalar(&c.b_normal, "contact.b_normal", "N s/m", NonNegative)?,
         b_radial: cx.scalar(&c.b_radial, "contact.b_radial", "N s/m", NonNegative)?,
         mu: cx.scalar(&c.mu, "contact.mu", "1", NonNegative)?,
-        capture_range: cx.scalar(&c.capture_range, "contact.capture_range", "m", Positive)?,
+        mouth,
         v_reg: cx.scalar(&c.v_reg, "contact.v_reg", "m/s", Positive)?,
         normal_gate: match &c.normal_gate {
-            None => NormalGate::Ungated,
+            None => NormalGate::Mouth,
             Some(choice) => match choice.value.as_str() {
+                "mouth" => NormalGate::Mouth,
                 "ungated" => NormalGate::Ungated,
-                "capture_range" => NormalGate::CaptureRange,
                 other => {
                     return Err(cx.value_err(
                         "contact.normal_gate",
                         format!("\"{other}\""),
+                        format!("must be one of {}", quoted_list(&["mouth", "ungated"])),
+                    ))
+                }
+            },
+        },
+        model: match &c.model {
+            None => ContactModel::Linear,
+            Some(choice) => match choice.value.as_str() {
+                "linear" => ContactModel::Linear,
+                "hunt_crossley" => {
+                    let alpha = c.hunt_crossley_alpha.as_ref().ok_or_else(|| {
+                        cx.structure_err(
+                            "contact",
+                            "missing field `hunt_crossley_alpha` (needed by `model` = \"hunt_crossley\")",
+                        )
+                    })?;
+                    ContactModel::HuntCrossley {
+                        alpha: cx.scalar(
+                            alpha,
+                            "contact.hunt_crossley_alpha",
+                            "s/m",
+                            NonNegative,
+                        )?,
+                    }
+                }
+                other => {
+                    return Err(cx.value_err(
+                        "contact.model",
+                        format!("\"{other}\""),
                         format!(
                             "must be one of {}",
-                            quoted_list(&["ungated", "capture_range"])
+                            quoted_list(&["linear", "hunt_crossley"])
                         ),
                     ))
                 }
             },
         },
     };
+    if let (ContactModel::Linear, Some(alpha)) = (contact.model, &c.hunt_crossley_alpha) {
+        // Present but unused: still checked, so a later `--set contact.model=hunt_crossley` finds
+        // it valid.
+        cx.scalar(alpha, "contact.hunt_crossley_alpha", "s/m", NonNegative)?;
+    }
 
     // Hand.
     let h = &raw.hand;
@@ -541,6 +604,28 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
 
     let k_stop = cx.scalar(&a.k_stop, "astronaut.k_stop", "N m/deg", Positive)?;
 
+    // Posture-rule weights per joint type (absent: 1, the stiffness-weighted rule alone).
+    let posture_weights = match &a.posture_weights {
+        None => None,
+        Some(w) => {
+            cx.unit(w, "astronaut.posture_weights", "1")?;
+            for (name, value) in &w.value {
+                let path = format!("astronaut.posture_weights.{name}");
+                if !JOINT_TYPES.contains(&name.as_str()) {
+                    return Err(cx.structure_err(
+                        &path,
+                        format!("unknown joint `{name}` (known: {})", JOINT_TYPES.join(", ")),
+                    ));
+                }
+                cx.finite(&path, &[*value])?;
+                if *value <= 0.0 {
+                    return Err(cx.value_err(&path, fmt_num(*value), "must be > 0"));
+                }
+            }
+            Some(&w.value)
+        }
+    };
+
     // Table 1 joint types must be exactly the seven known ones.
     for name in a.joints.keys() {
         if !JOINT_TYPES.contains(&name.as_str()) {
@@ -786,6 +871,9 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
             bias: initial.clone(),
             initial,
             limits,
+            posture_weight: posture_weights
+                .and_then(|w| w.get(ty).copied())
+                .unwrap_or(1.0),
         });
     }
     debug_assert!(joints.iter().zip(JOINT_NAMES).all(|(j, n)| j.name == n));

@@ -14,8 +14,9 @@ use task_physics::Trajectory;
 use crate::reduce::RunRow;
 
 /// Sample a trajectory into rows. `ring_normal_body`: the ring normal in the satellite body frame
-/// (`scenario.satellite.ring.normal_body`). The contact indicator is the penetration `d_n`
-/// (positive exactly in contact, continuous, so interval ends interpolate).
+/// (`scenario.satellite.ring.normal_body`). The contact indicator is
+/// `task_physics::ContactSample::carrying_indicator` (positive exactly while the guide carries
+/// force; interval ends interpolate where the apex crosses the ring face).
 pub fn rows_from_trajectory(traj: &Trajectory, ring_normal_body: &Vector3<f64>) -> Vec<RunRow> {
     let arr = |v: Vector3<f64>| [v.x, v.y, v.z];
     traj.samples
@@ -28,7 +29,7 @@ pub fn rows_from_trajectory(traj: &Trajectory, ring_normal_body: &Vector3<f64>) 
             let [l, r] = &smp.contact;
             RunRow {
                 t: smp.t,
-                contact_indicator: [l.d_n, r.d_n],
+                contact_indicator: [l.carrying_indicator(), r.carrying_indicator()],
                 normal_force: [l.f_n, r.f_n],
                 radial_deviation: [l.d_r, r.d_r],
                 sat_velocity: arr(smp.satellite.velocity),

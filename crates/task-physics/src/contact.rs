@@ -17,13 +17,19 @@
 //!   `p`, the satellite's at `q`) projected: `d_n' = -v_rel . n`, `d_r' = v_rel . r`; the sliding
 //!   speed is `v_t = v_rel . t`.
 //!
-//! # The law (forces on the bar, world, N)
-//! - Normal, eq. 2, unilateral: `F_n = max(0, K_n d_n + B_n d_n')` along `+n` while `d_n > 0`,
-//!   else 0 (the damper can not pull: the satellite can drift away, which is how contact is lost).
-//!   With `normal_gate = CaptureRange` contact also requires `|d_r| <= capture_range`; the default
-//!   (`Ungated`, the default of docs/model.md) has no radial condition.
-//! - Radial, eq. 2: `-(K_r d_r + B_r d_r') r`, only while `d_n > 0` and `|d_r| <= capture_range`
-//!   (beyond it the ring lip has left the v-guide).
+//! # The gate (the v-guide's mouth)
+//! No component of the force acts unless the ring lip is inside the v-guide's mouth and the apex is
+//! past the ring face: [`scenario::GuideMouth::holds`] (`d_n > 0` and `|d_r| <=`
+//! [`scenario::GuideMouth::capture_range`]), the same test in both engines. With
+//! `normal_gate = Ungated` (a comparison option, not a physical setting) the normal law and friction
+//! act whenever `d_n > 0`, at any radial offset, and the radial spring only inside the mouth.
+//!
+//! # The law (forces on the bar, world, N), while the gate is open
+//! - Normal, eq. 2, unilateral: `F_n = max(0, K_n d_n + B_n d_n')` along `+n` (the damper can not
+//!   pull: the satellite can drift away, which is how contact is lost). With
+//!   `model = HuntCrossley { alpha }`: `F_n = max(0, K_n d_n (1 + 3/2 alpha d_n'))`
+//!   ([`normal_force`]).
+//! - Radial, eq. 2: `-(K_r d_r + B_r d_r') r` (the flanks centre the lip in the V).
 //! - Tangential, eq. 3: `f_t t` with `f_t = -mu F_n v_t / max(|v_t|, v_reg)`: Coulomb friction
 //!   opposite to the apex's sliding relative to the ring, linear below `v_reg` (regularised so the
 //!   law is continuous at zero sliding speed).
@@ -36,14 +42,15 @@
 
 use crate::body::BodyState;
 use nalgebra::{Unit, Vector3};
-use scenario::{Contact, NormalGate, Ring};
+use scenario::{Contact, ContactModel, NormalGate, Ring};
 
 /// The contact law's result for one v-guide.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactForce {
-    /// `d_n > 0`: the apex is past the ring face.
+    /// The gate is open, so the law's force acts: the apex is past the ring face and the ring lip
+    /// is inside the mouth (with `normal_gate = Ungated`: `d_n > 0` alone).
     pub in_contact: bool,
-    /// The radial spring acts (in contact and `|d_r| <= capture_range`).
+    /// The radial spring acts (in contact and the lip inside the mouth).
     pub radial_active: bool,
     /// Penetration d_n, m (negative: gap).
     pub d_n: f64,
@@ -87,12 +94,25 @@ impl ContactForce {
     }
 }
 
+/// The normal law's magnitude (eq. 2, or its Hunt-Crossley form), N, for a penetration `d_n` > 0 (m)
+/// at the rate `d_n_rate` (m/s); never negative (the ring can not pull the guide).
+pub fn normal_force(params: &Contact, d_n: f64, d_n_rate: f64) -> f64 {
+    let f = match params.model {
+        ContactModel::Linear => params.k_normal * d_n + params.b_normal * d_n_rate,
+        ContactModel::HuntCrossley { alpha } => {
+            params.k_normal * d_n * (1.0 + 1.5 * alpha * d_n_rate)
+        }
+    };
+    f.max(0.0)
+}
+
 /// Contact force between one v-guide apex of the bar and the satellite's ring (eqs. 1-3).
 ///
 /// # Arguments
 /// `bar`, `satellite`: states in the world frame; `apex_body`: the v-guide apex in the bar frame,
 /// m; `ring`: the ring in the satellite body frame; `params`: K_n, K_r (N/m), B_n, B_r (N s/m), mu,
-/// capture range (m), v_reg (m/s). See the module docs for frames, signs and where it acts.
+/// the v-guide's mouth (m), v_reg (m/s), gate and normal law. See the module docs for frames, signs,
+/// the gate and where it acts.
 ///
 /// If the apex lies exactly on the ring axis the radial direction is undefined; the satellite's
 /// body y axis (or z, if y is along the normal), made perpendicular to `n`, is used.
@@ -132,15 +152,13 @@ pub fn contact_force(
     let d_r_rate = v_rel.dot(&r);
     let v_t = v_rel.dot(&t);
 
-    let within_capture = d_r.abs() <= params.capture_range;
-    let in_contact = d_n > 0.0
-        && match params.normal_gate {
-            NormalGate::Ungated => true,
-            NormalGate::CaptureRange => within_capture,
-        };
-    let radial_active = in_contact && within_capture;
+    let in_contact = match params.normal_gate {
+        NormalGate::Mouth => params.mouth.holds(d_n, d_r),
+        NormalGate::Ungated => d_n > 0.0,
+    };
+    let radial_active = in_contact && params.mouth.holds(d_n, d_r);
     let f_n = if in_contact {
-        (params.k_normal * d_n + params.b_normal * d_n_rate).max(0.0)
+        normal_force(params, d_n, d_n_rate)
     } else {
         0.0
     };

@@ -2,6 +2,7 @@
 
 pub mod body;
 pub mod bookkeeping;
+pub mod capture;
 pub mod contact;
 pub mod hand;
 pub mod initial;
@@ -11,7 +12,8 @@ pub mod trajectory;
 
 pub use body::BodyState;
 pub use bookkeeping::{ContactLog, IntervalLog};
-pub use contact::{contact_force, ContactForce};
+pub use capture::{first_capture_loss, CaptureLoss, CaptureWatch, GuideState, LossCause};
+pub use contact::{contact_force, normal_force, ContactForce};
 pub use hand::{arm_extension, counter_rotary_forces, hand_forces, normal_push, HandForces};
 pub use initial::initial_bodies;
 pub use joint::{passive_torques, pd_torque, stiffness_weights, stop_torque};

@@ -95,7 +95,7 @@ fn separation_gives_no_force() {
 }
 
 #[test]
-fn radial_spring_restores_within_the_capture_range_only() {
+fn radial_spring_restores_inside_the_mouth() {
     let s = sts49();
     // Bar moved 0.03 m to the left (-Z): left apex outside the circle, right apex inside.
     let (bar, sat) = setup(&s, 0.01, 0.0, 0.0, -0.03);
@@ -106,20 +106,143 @@ fn radial_spring_restores_within_the_capture_range_only() {
     // Both push the bar back toward +Z.
     close(left.force.z, s.contact.k_radial * 0.03);
     close(right.force.z, s.contact.k_radial * 0.03);
-    // 0.06 m is beyond the 0.05 m capture range: the radial spring lets go, the normal stays.
+}
+
+/// The mouth's edge: 1 mm inside the capture range the law acts in full, 1 mm outside no component
+/// of the force acts (the guide has missed the lip), whatever the penetration and rates.
+#[test]
+fn no_force_outside_the_mouth_and_the_full_law_inside() {
+    let s = sts49();
+    let range = s.contact.mouth.capture_range();
+    close(range, 0.05);
+    let spin = s.satellite.spin_rate;
+    // Outside: the bar 1 mm beyond the range to the left, both apexes off the lip.
+    let (bar, sat) = setup(&s, 0.02, spin, -0.01, -(range + 1e-3));
+    for side in [Side::Left, Side::Right] {
+        let c = contact(&s, &bar, &sat, side);
+        assert!(c.d_n > 0.0 && c.d_r.abs() > range);
+        assert!(!c.in_contact && !c.radial_active);
+        assert_eq!((c.f_n, c.f_r, c.f_t), (0.0, 0.0, 0.0));
+        assert_eq!(c.force, Vector3::zeros());
+    }
+    // Inside: 1 mm within the range, the law's value.
+    let (bar, sat) = setup(&s, 0.02, spin, -0.01, -(range - 1e-3));
+    let c = contact(&s, &bar, &sat, Side::Left);
+    assert!(c.in_contact && c.radial_active);
+    close(c.d_r, range - 1e-3);
+    close(c.d_n_rate, 0.01);
+    close(c.f_n, s.contact.k_normal * 0.02 + s.contact.b_normal * 0.01);
+    close(c.f_r, -s.contact.k_radial * (range - 1e-3));
+    close(c.f_t.abs(), s.contact.mu * c.f_n);
+    // The law's test is the mouth's own.
+    assert_eq!(c.in_contact, s.contact.mouth.holds(c.d_n, c.d_r));
+}
+
+/// The ungated comparison option keeps the normal force off the lip (and the radial spring off).
+#[test]
+fn ungated_option_keeps_the_normal_law_off_the_lip() {
+    let mut s = sts49();
+    s.contact.normal_gate = scenario::NormalGate::Ungated;
     let (bar, sat) = setup(&s, 0.01, 0.0, 0.0, -0.06);
     let left = contact(&s, &bar, &sat, Side::Left);
     assert!(left.in_contact && !left.radial_active);
     assert_eq!(left.f_r, 0.0);
     close(left.f_n, s.contact.k_normal * 0.01);
-    // With the normal gated by the capture range, the guide that left the ring lip is free.
-    let mut gated = s.clone();
-    gated.contact.normal_gate = scenario::NormalGate::CaptureRange;
-    let left = contact(&gated, &bar, &sat, Side::Left);
-    assert!(!left.in_contact);
-    assert_eq!(left.force, Vector3::zeros());
-    let (bar, sat) = setup(&s, 0.01, 0.0, 0.0, -0.03);
-    assert!(contact(&gated, &bar, &sat, Side::Left).in_contact);
+}
+
+/// Hunt-Crossley: the spring alone at zero rate, the damping grows with penetration, and the force
+/// vanishes as the penetration does whatever the approach speed (no step at touch-down).
+#[test]
+fn hunt_crossley_normal_force_is_continuous_at_touch_down() {
+    let mut s = sts49();
+    let alpha = 0.95;
+    s.contact.model = scenario::ContactModel::HuntCrossley { alpha };
+    let k = s.contact.k_normal;
+    close(normal_force(&s.contact, 0.01, 0.0), k * 0.01);
+    close(
+        normal_force(&s.contact, 0.01, 0.3),
+        k * 0.01 * (1.0 + 1.5 * alpha * 0.3),
+    );
+    for rate in [0.01, 0.27, 1.0] {
+        let f = normal_force(&s.contact, 1e-9, rate);
+        assert!(f < 1e-5, "{f} N at 1 nm and {rate} m/s");
+    }
+    // Separating fast from a shallow penetration: clipped at zero, never a pull.
+    assert_eq!(normal_force(&s.contact, 0.01, -1.0), 0.0);
+    // The linear law steps to B_n d_n' at touch-down.
+    let linear = sts49();
+    close(
+        normal_force(&linear.contact, 0.0, 0.27),
+        linear.contact.b_normal * 0.27,
+    );
+}
+
+fn guide(d_n: f64, d_r: f64, in_contact: bool) -> GuideState {
+    GuideState {
+        d_n,
+        d_r,
+        in_contact,
+    }
+}
+
+/// A seated guide whose lip slides out of the mouth past the ring face: lost where |d_r| crosses
+/// the range, interpolated between the two observations.
+#[test]
+fn capture_lost_when_the_lip_leaves_the_mouth() {
+    let s = sts49();
+    let mut w = CaptureWatch::new(&s.contact);
+    let away = guide(-0.1, 0.0, false);
+    assert_eq!(w.observe(0.0, [guide(0.01, 0.04, true), away]), None);
+    let loss = w
+        .observe(0.01, [guide(0.01, 0.07, false), away])
+        .expect("lost");
+    assert_eq!(loss.side, Side::Left);
+    assert_eq!(loss.cause, LossCause::LeftMouth);
+    close(loss.time, 0.005);
+    // Reported once.
+    assert_eq!(w.observe(0.02, [guide(0.01, 0.08, false), away]), None);
+    assert_eq!(w.lost(), Some(loss));
+}
+
+/// A guide that crosses the ring plane beside the lip: lost where d_n crosses zero.
+#[test]
+fn capture_lost_when_a_guide_passes_the_ring_plane_outside_the_mouth() {
+    let s = sts49();
+    let mut w = CaptureWatch::new(&s.contact);
+    let seated = guide(0.01, 0.0, true);
+    assert_eq!(w.observe(3.0, [seated, guide(-0.003, 0.11, false)]), None);
+    let loss = w
+        .observe(3.01, [seated, guide(0.001, 0.11, false)])
+        .expect("lost");
+    assert_eq!(loss.side, Side::Right);
+    assert_eq!(loss.cause, LossCause::PassedOutsideMouth);
+    close(loss.time, 3.0075);
+    // Backing off outside the mouth is not a loss (the guide can come back).
+    let mut w = CaptureWatch::new(&s.contact);
+    assert_eq!(w.observe(0.0, [guide(-0.01, 0.2, false), seated]), None);
+    assert_eq!(w.observe(0.01, [guide(-0.02, 0.3, false), seated]), None);
+    // The ungated law acts off the lip: nothing is ever lost.
+    let mut ungated = s.contact;
+    ungated.normal_gate = scenario::NormalGate::Ungated;
+    let mut w = CaptureWatch::new(&ungated);
+    w.observe(0.0, [seated, seated]);
+    assert_eq!(w.observe(0.01, [guide(0.5, 0.3, true), seated]), None);
+}
+
+/// The contact indicator is positive only while the law's gate is open.
+#[test]
+fn contact_indicator_is_positive_only_where_force_is_carried() {
+    let s = sts49();
+    let (bar, sat) = setup(&s, 0.02, 0.0, 0.0, -0.2);
+    let off_lip = ContactSample::from(&contact(&s, &bar, &sat, Side::Left));
+    assert!(off_lip.d_n > 0.0);
+    assert_eq!(off_lip.carrying_indicator(), 0.0);
+    let (bar, sat) = setup(&s, 0.02, 0.0, 0.0, 0.0);
+    let seated = ContactSample::from(&contact(&s, &bar, &sat, Side::Left));
+    close(seated.carrying_indicator(), 0.02);
+    let (bar, sat) = setup(&s, -0.02, 0.0, 0.0, 0.0);
+    let gap = ContactSample::from(&contact(&s, &bar, &sat, Side::Left));
+    close(gap.carrying_indicator(), -0.02);
 }
 
 #[test]
