@@ -230,3 +230,24 @@ fn shipped_studies_never_end_in_an_error() {
     }
     assert!(cases >= 12, "{cases} cases");
 }
+
+/// `sim.on_capture_loss = continue`: the same loss, then the run carries on with the bar free of
+/// the ring (no contact force after the loss) until its end or until the hands lose the wheel.
+#[test]
+fn continuing_after_the_capture_loss_leaves_the_bar_free_of_the_ring() {
+    let stopped = default_run(&scenario_with(&[]));
+    let s = scenario_with(&[("sim.on_capture_loss", "continue")]);
+    let run = default_run(&s);
+    let loss = run.capture_lost.expect("lost");
+    assert_eq!(Some(loss), stopped.capture_lost);
+    let last = run.samples.last().expect("samples");
+    assert!(last.t > loss.time + 0.5, "ends at {} s", last.t);
+    let after: Vec<_> = run.samples.iter().filter(|x| x.t > loss.time).collect();
+    assert!(after.len() > 50);
+    for smp in after {
+        for c in [&smp.laws.left, &smp.laws.right] {
+            assert!(!c.in_contact, "t = {} s", smp.t);
+            assert_eq!(c.force, nalgebra::Vector3::zeros());
+        }
+    }
+}

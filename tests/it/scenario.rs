@@ -259,6 +259,11 @@ fn bad_values_are_named() {
         "assets/sts49.json: `contact.normal_gate` = \"sometimes\": must be one of \"mouth\", \"ungated\"",
     );
     check_override(
+        "sim.on_capture_loss",
+        "pause",
+        "assets/sts49.json: `sim.on_capture_loss` = \"pause\": must be one of \"stop\", \"continue\"",
+    );
+    check_override(
         "contact.model",
         "quadratic",
         "assets/sts49.json: `contact.model` = \"quadratic\": must be one of \"linear\", \"hunt_crossley\"",

@@ -25,7 +25,7 @@ use rapier3d_f64::dynamics::{
 };
 use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, InteractionGroups};
 use rapier3d_f64::pipeline::PhysicsWorld;
-use scenario::{Coupling, JointKind, NormalGate, Scenario, Side};
+use scenario::{Coupling, JointKind, NormalGate, OnCaptureLoss, Scenario, Side};
 
 use crate::astronaut::{BallJointModel, Rig};
 use crate::convert::{pose_from_rapier, pose_to_rapier, vec_from_rapier, vec_to_rapier};
@@ -396,6 +396,7 @@ fn run_kinematic(
     let mut ik_iterations = 0;
     let mut watch = CaptureWatch::new(&scenario.contact);
     let mut capture_lost = None;
+    let mut free_of_ring = false;
     for step in 0..=n_steps {
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
@@ -419,7 +420,7 @@ fn run_kinematic(
             match solver.solve(time, &tg) {
                 Ok(p) => last_mid = (time, p.shoulder_midpoint, p.shoulder_midpoint_velocity),
                 Err(EngineError::Ik { .. }) => {
-                    capture_lost = Some(CaptureLoss::no_posture(time));
+                    capture_lost.get_or_insert(CaptureLoss::no_posture(time));
                     break;
                 }
                 Err(e) => return Err(e),
@@ -429,15 +430,24 @@ fn run_kinematic(
             ExtensionSource::InitialShoulders => (init.posture.shoulder_midpoint, Vector3::zeros()),
             ExtensionSource::Posture => (last_mid.1 + last_mid.2 * (time - last_mid.0), last_mid.2),
         };
-        let (radius, gate, diff) = ring_geometry(scenario, &world, &tb, options, &bar, &sat);
+        let (radius, mut gate, diff) = ring_geometry(scenario, &world, &tb, options, &bar, &sat);
+        if free_of_ring {
+            // After a capture loss the run carries on from, neither v-guide touches the ring.
+            gate = [false, false];
+        }
         let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
         }
+        let mut lost_now = None;
         if output {
             // The attempt is over once a guide is past the ring face outside the mouth: this
-            // instant is recorded like any other, then the run stops.
-            capture_lost = watch.observe(time, [(&f.left).into(), (&f.right).into()]);
+            // instant is recorded like any other, then the run stops (or carries on with the bar
+            // free of the ring, `sim.on_capture_loss = continue`).
+            lost_now = watch.observe(time, [(&f.left).into(), (&f.right).into()]);
+            if lost_now.is_some() {
+                capture_lost = lost_now;
+            }
         }
         if output {
             // The recorded posture and its exact rates (central differences of the KKT point
@@ -500,7 +510,13 @@ fn run_kinematic(
                 }
             }
         }
-        if step == n_steps || capture_lost.is_some() {
+        if lost_now.is_some() {
+            match scenario.sim.on_capture_loss {
+                OnCaptureLoss::Stop => break,
+                OnCaptureLoss::Continue => free_of_ring = true,
+            }
+        }
+        if step == n_steps {
             break;
         }
         apply_contact_loads(&mut world, &tb, &f);

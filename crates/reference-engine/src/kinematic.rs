@@ -12,7 +12,7 @@
 
 use multibody::integrator::{Dopri5, Dopri5Workspace, IntegrateError, Rk4, Rk4Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
-use scenario::{IntegratorKind, Scenario};
+use scenario::{IntegratorKind, OnCaptureLoss, Scenario};
 
 use crate::bar_satellite::{BarSatellite, STATE_LEN};
 use crate::ik::{IkError, IkSettings};
@@ -180,8 +180,10 @@ pub fn initial_state(s: &Scenario, bar_position0: Vector3<f64>) -> [f64; STATE_L
 
 /// Runs the kinematic coupling. `progress(t)` is called at every output instant.
 ///
-/// With [`Extension::Posture`] an instant where no posture holds the palms on the wheel ends the
-/// run as a [`task_physics::LossCause::NoPosture`] loss (that instant is not recorded); with the
+/// With `sim.on_capture_loss = Continue` the run carries on after the loss with the bar free of the
+/// ring (the contact law off). With [`Extension::Posture`] an instant where no posture holds the
+/// palms on the wheel ends the run (that instant is not recorded), as a
+/// [`task_physics::LossCause::NoPosture`] loss unless the capture was lost before; with the
 /// fixed-shoulder extension a failed posture solve is an error.
 ///
 /// The run goes one output interval at a time. At each output instant the posture is solved at the
@@ -279,7 +281,7 @@ pub fn run(
                         .follow_shoulders(t, p.shoulder_midpoint, p.shoulder_midpoint_velocity)
                 }
                 Err(_) => {
-                    capture_lost = Some(CaptureLoss::no_posture(t));
+                    capture_lost.get_or_insert(CaptureLoss::no_posture(t));
                     break;
                 }
             }
@@ -291,7 +293,10 @@ pub fn run(
         let (_, w_sat) = sys.wrenches(t, &y);
         // The attempt is over once a guide is past the ring face outside the mouth: this instant
         // is recorded like any other, then the run stops (nothing holds the bar any more).
-        capture_lost = watch.observe(t, [(&laws.left).into(), (&laws.right).into()]);
+        let lost_now = watch.observe(t, [(&laws.left).into(), (&laws.right).into()]);
+        if lost_now.is_some() {
+            capture_lost = lost_now;
+        }
         let bar_acceleration = Vector3::new(dy[7], dy[8], dy[9]);
         let bar_angular_acceleration = Vector3::new(dy[10], dy[11], dy[12]);
         let (post, e_ik) = if solve_posture {
@@ -325,8 +330,12 @@ pub fn run(
             e_ik,
         });
         progress(t);
-        if capture_lost.is_some() {
-            break;
+        if lost_now.is_some() {
+            match s.sim.on_capture_loss {
+                OnCaptureLoss::Stop => break,
+                // From here on the bar is free of the ring.
+                OnCaptureLoss::Continue => sys.laws.free_of_ring = true,
+            }
         }
     }
     Ok(KinematicRun {

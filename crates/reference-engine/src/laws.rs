@@ -4,7 +4,8 @@
 
 use nalgebra::Vector3;
 use scenario::Scenario;
-use task_physics::{task_forces, TaskForces};
+use scenario::{Ring, Side};
+use task_physics::{task_forces, task_forces_on, ContactRing, TaskForces};
 
 use crate::bar_satellite::{Loads, PointForce, TaskLoads};
 use crate::rigid_body::BodyState;
@@ -22,6 +23,9 @@ pub struct Laws<'s> {
     pub shoulder_time: f64,
     /// Contact law on (off for the free-spin test).
     pub contact_enabled: bool,
+    /// The bar is free of the ring (after a capture loss the run carries on from): the contact
+    /// law gives no force and feeds no friction to the hand law.
+    pub free_of_ring: bool,
     /// Hand forces on (off for the conservation tests).
     pub hands_enabled: bool,
     /// The last evaluation (for recording).
@@ -36,6 +40,7 @@ impl<'s> Laws<'s> {
             shoulder_velocity: Vector3::zeros(),
             shoulder_time: 0.0,
             contact_enabled: true,
+            free_of_ring: false,
             hands_enabled: true,
             last: None,
         }
@@ -49,10 +54,35 @@ impl<'s> Laws<'s> {
         self.shoulder_velocity = velocity;
     }
 
-    /// All task forces at a state at time `t` (s).
+    /// All task forces at a state at time `t` (s); none from the ring once the bar is free of it
+    /// (`free_of_ring`, after a capture loss the run carries on from).
     pub fn evaluate(&self, t: f64, bar: &BodyState, satellite: &BodyState) -> TaskForces {
         let mid = self.shoulder_midpoint + self.shoulder_velocity * (t - self.shoulder_time);
-        task_forces(self.scenario, bar, satellite, &mid, &self.shoulder_velocity)
+        if self.free_of_ring {
+            task_forces_on(
+                self.scenario,
+                &FreeOfRing,
+                bar,
+                satellite,
+                &mid,
+                &self.shoulder_velocity,
+            )
+        } else {
+            task_forces(self.scenario, bar, satellite, &mid, &self.shoulder_velocity)
+        }
+    }
+}
+
+/// The ring as a bar that has lost the capture sees it: neither v-guide can touch it.
+struct FreeOfRing;
+
+impl ContactRing for FreeOfRing {
+    fn contact_radius(&self, _side: Side, ring: &Ring) -> f64 {
+        ring.radius
+    }
+
+    fn can_touch(&self, _side: Side) -> bool {
+        false
     }
 }
 

@@ -547,6 +547,19 @@ pub struct Sim {
     pub engine: EngineKind,
     /// Default coupling.
     pub coupling: Coupling,
+    /// What a run does once the capture is lost.
+    pub on_capture_loss: OnCaptureLoss,
+}
+
+/// What a run does once the capture is lost (`task_physics::CaptureWatch`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OnCaptureLoss {
+    /// The run stops at that instant (the default): the attempt is over.
+    Stop,
+    /// Kinematic coupling: the run carries on with the bar free of the ring (the contact law off
+    /// from then on) until its end or until no posture holds the palms on the wheel. The dynamic
+    /// coupling stops.
+    Continue,
 }
 
 /// Where the orbiter is.

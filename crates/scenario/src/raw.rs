@@ -212,6 +212,9 @@ pub struct RawSim {
     pub rk4_dt: Quantity<f64>,
     pub engine: Choice,
     pub coupling: Choice,
+    /// Optional (absent: `"stop"`).
+    #[serde(default)]
+    pub on_capture_loss: Option<Choice>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -442,6 +442,13 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         0 => Coupling::Kinematic,
         _ => Coupling::Dynamic,
     };
+    let on_capture_loss = match &s.on_capture_loss {
+        None => OnCaptureLoss::Stop,
+        Some(c) => match choice(c, "sim.on_capture_loss", &["stop", "continue"])? {
+            0 => OnCaptureLoss::Stop,
+            _ => OnCaptureLoss::Continue,
+        },
+    };
     Ok(Sim {
         duration,
         output_interval,
@@ -452,6 +459,7 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         rk4_dt,
         engine,
         coupling,
+        on_capture_loss,
     })
 }
 
