@@ -28,6 +28,35 @@ use crate::capture::{CaptureParams, RawCapture};
 use crate::case::CaseSpec;
 use crate::error::{parse_json, StudyError};
 use crate::prng::Xoshiro256StarStar;
+use crate::shard::Shard;
+
+/// Any case of a study by id, without building the whole case list of a grid.
+pub enum CaseLookup<'a> {
+    Grid(&'a Study),
+    Listed(Vec<CaseSpec>),
+}
+
+impl CaseLookup<'_> {
+    /// Number of cases of the study.
+    pub fn len(&self) -> usize {
+        match self {
+            CaseLookup::Grid(s) => s.n_cases(),
+            CaseLookup::Listed(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The case with this id, if the study has it.
+    pub fn get(&self, case: u64) -> Option<CaseSpec> {
+        match self {
+            CaseLookup::Grid(s) => (case < s.n_cases() as u64).then(|| s.grid_case(case)),
+            CaseLookup::Listed(v) => usize::try_from(case).ok().and_then(|i| v.get(i)).cloned(),
+        }
+    }
+}
 
 /// Largest number of cases a study may define: far beyond any run we plan, small enough that a
 /// typo (`"n": 1000000`) is caught before it allocates.
@@ -170,36 +199,47 @@ impl Study {
     /// The case list: a deterministic function of the study (ids are indices).
     pub fn cases(&self) -> Vec<CaseSpec> {
         match self.design {
-            Design::Grid => self.grid_cases(),
+            Design::Grid => (0..self.n_cases() as u64)
+                .map(|case| self.grid_case(case))
+                .collect(),
             Design::LatinHypercube { samples, seed } => self.lhs_cases(samples, seed),
         }
     }
 
-    fn grid_cases(&self) -> Vec<CaseSpec> {
-        let axes: Vec<&[f64]> = self
-            .parameters
-            .iter()
-            .map(|p| match &p.values {
-                Values::Grid(v) => v.as_slice(),
-                Values::Range { .. } => unreachable!("validated: grid studies hold grid values"),
-            })
-            .collect();
-        let n = self.n_cases();
-        (0..n)
-            .map(|case| {
-                // Mixed-radix digits of the case index, last axis fastest.
-                let mut rest = case;
-                let mut params = vec![(String::new(), 0.0); axes.len()];
-                for (k, axis) in axes.iter().enumerate().rev() {
-                    params[k] = (self.parameters[k].path.clone(), axis[rest % axis.len()]);
-                    rest /= axis.len();
-                }
-                CaseSpec {
-                    case: case as u64,
-                    params,
-                }
-            })
-            .collect()
+    /// The cases of one shard, the same as `shard.select(&self.cases())`. A grid builds only the
+    /// shard's cases (a 2-case shard of a 10-million-case grid holds 2 cases in memory); a Latin
+    /// hypercube draws its whole design, since every sample's strata depend on all the others.
+    pub fn shard_cases(&self, shard: Shard) -> Vec<CaseSpec> {
+        match self.design {
+            Design::Grid => (shard.index..self.n_cases() as u64)
+                .step_by(shard.count.min(usize::MAX as u64) as usize)
+                .map(|case| self.grid_case(case))
+                .collect(),
+            Design::LatinHypercube { .. } => shard.select(&self.cases()),
+        }
+    }
+
+    /// A lookup of any case by id for checking records on resume and merge: a grid computes each
+    /// case from its id, a hypercube holds its design.
+    pub fn case_lookup(&self) -> CaseLookup<'_> {
+        match self.design {
+            Design::Grid => CaseLookup::Grid(self),
+            Design::LatinHypercube { .. } => CaseLookup::Listed(self.cases()),
+        }
+    }
+
+    /// Grid case `case` (< `n_cases`): the mixed-radix digits of its id, last axis fastest.
+    fn grid_case(&self, case: u64) -> CaseSpec {
+        let mut rest = case as usize;
+        let mut params = vec![(String::new(), 0.0); self.parameters.len()];
+        for (k, p) in self.parameters.iter().enumerate().rev() {
+            let Values::Grid(axis) = &p.values else {
+                unreachable!("validated: grid studies hold grid values")
+            };
+            params[k] = (p.path.clone(), axis[rest % axis.len()]);
+            rest /= axis.len();
+        }
+        CaseSpec { case, params }
     }
 
     /// Latin hypercube: per dimension (in study order) a Fisher-Yates permutation of the strata,
@@ -257,6 +297,13 @@ fn space(field: &str, s: &RawSpace, log: bool) -> Result<Vec<f64>, StudyError> {
     if s.n == 0 {
         return Err(StudyError::invalid(format!("{field}.n"), 0, "must be >= 1"));
     }
+    if s.n > MAX_CASES {
+        return Err(StudyError::invalid(
+            format!("{field}.n"),
+            s.n,
+            format!("must be at most {MAX_CASES} (the most cases a study may define)"),
+        ));
+    }
     if log {
         for (name, v) in [("start", start), ("stop", stop)] {
             if v <= 0.0 {
@@ -289,6 +336,39 @@ fn space(field: &str, s: &RawSpace, log: bool) -> Result<Vec<f64>, StudyError> {
 }
 
 impl RawStudy {
+    /// The number of grid cases from the declared sizes alone (list lengths, `n`), checked against
+    /// [`MAX_CASES`] before any axis is built.
+    fn check_grid_size(&self) -> Result<(), StudyError> {
+        let mut n: usize = 1;
+        for (i, p) in self.parameters.iter().enumerate() {
+            let (field, len) = if let Some(l) = &p.list {
+                (format!("parameters[{i}].list"), l.len())
+            } else if let Some(s) = &p.linspace {
+                (format!("parameters[{i}].linspace.n"), s.n)
+            } else if let Some(s) = &p.logspace {
+                (format!("parameters[{i}].logspace.n"), s.n)
+            } else {
+                continue;
+            };
+            if len > MAX_CASES {
+                return Err(StudyError::invalid(
+                    field,
+                    len,
+                    format!("must be at most {MAX_CASES} (the most cases a study may define)"),
+                ));
+            }
+            n = n.saturating_mul(len);
+        }
+        if n > MAX_CASES {
+            return Err(StudyError::invalid(
+                "parameters",
+                format!("{n} cases"),
+                format!("a grid may hold at most {MAX_CASES} cases"),
+            ));
+        }
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<Study, StudyError> {
         let name_ok = !self.name.is_empty()
             && self
@@ -323,6 +403,9 @@ impl RawStudy {
             ));
         }
         let lhs = self.latin_hypercube.is_some();
+        if !lhs {
+            self.check_grid_size()?;
+        }
         let mut parameters = Vec::with_capacity(self.parameters.len());
         for (i, p) in self.parameters.iter().enumerate() {
             let field = format!("parameters[{i}]");

@@ -208,3 +208,67 @@ fn paths_accept_indices() {
         assert!(!valid_path(bad), "{bad}");
     }
 }
+
+#[test]
+fn grid_size_is_checked_before_the_grid_is_built() {
+    for n in ["10000000000000", "18446744073709551615"] {
+        let err = study(
+            &format!(
+                r#"{{"path": "contact.k_normal", "linspace": {{"start": 0, "stop": 1, "n": {n}}}}}"#
+            ),
+            "",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("parameters[0].linspace.n"), "{err}");
+        assert!(err.contains(n) && err.contains("10000000"), "{err}");
+    }
+    // Two axes each within the limit whose product is not.
+    let err = study(
+        r#"{"path": "contact.k_normal", "linspace": {"start": 0, "stop": 1, "n": 10000000}},
+           {"path": "contact.b_normal", "logspace": {"start": 1, "stop": 2, "n": 10000000}}"#,
+        "",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.contains("100000000000000 cases"), "{err}");
+}
+
+#[test]
+fn shard_of_a_ten_million_case_grid_builds_only_its_cases() {
+    let s = study(
+        r#"{"path": "contact.k_normal", "linspace": {"start": 0, "stop": 1, "n": 10000}},
+           {"path": "contact.b_normal", "logspace": {"start": 1, "stop": 100, "n": 1000}}"#,
+        "",
+    )
+    .unwrap();
+    assert_eq!(s.n_cases(), 10_000_000);
+    let shard = Shard {
+        index: 4_999_999,
+        count: 5_000_000,
+    };
+    let mine = s.shard_cases(shard);
+    assert_eq!(
+        mine.iter().map(|c| c.case).collect::<Vec<_>>(),
+        [4_999_999, 9_999_999]
+    );
+    let lookup = s.case_lookup();
+    assert_eq!(lookup.len(), 10_000_000);
+    assert_eq!(lookup.get(9_999_999).as_ref(), Some(&mine[1]));
+    assert_eq!(lookup.get(10_000_000), None);
+    assert_eq!(mine[1].params[0].1, 1.0);
+    assert_eq!(mine[1].params[1].1, 100.0);
+    // The same cases as selecting from the full list, on a grid small enough to list.
+    let small = study(
+        r#"{"path": "contact.k_normal", "list": [1, 2, 3]},
+           {"path": "contact.b_normal", "list": [4, 5]}"#,
+        "",
+    )
+    .unwrap();
+    for count in 1..=7 {
+        for index in 0..count {
+            let sh = Shard { index, count };
+            assert_eq!(small.shard_cases(sh), sh.select(&small.cases()));
+        }
+    }
+}
