@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use rayon::prelude::*;
+use studies::fingerprint::Fingerprint;
 use studies::results::{self, ParsedResults};
 use studies::{sensitivity as sens, table, CaptureParams, CaseRecord, CaseSpec, Shard, Study};
 
@@ -173,15 +174,16 @@ pub fn run(args: SweepArgs) -> Result<()> {
     .with_context(|| format!("{}", args.study.display()))?;
     let runner = setup.runner();
 
-    let all = study.cases();
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let selected = shard.select(&all);
+    let n_all = study.n_cases();
+    let selected = study.shard_cases(shard);
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out/studies").join(&study.name));
     fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
     let file_path = out.join(results_name(args.shard));
+    check_fingerprint(&loaded, &file_path)?;
 
     // One writer per results file: an advisory lock, released by the OS even if the process is
     // killed, so a stale lock never blocks a resume.
@@ -199,20 +201,29 @@ pub fn run(args: SweepArgs) -> Result<()> {
     }
 
     // Resume: keep every complete record, drop a torn last line, skip the cases done.
-    let mut existing = String::new();
-    file.read_to_string(&mut existing)
+    let mut existing = Vec::new();
+    file.read_to_end(&mut existing)
         .with_context(|| format!("cannot read {}", file_path.display()))?;
     let parsed: ParsedResults =
-        results::parse(&existing).with_context(|| format!("{}", file_path.display()))?;
-    if let Some(tail) = &parsed.torn_tail {
+        results::parse_bytes(&existing).with_context(|| format!("{}", file_path.display()))?;
+    if parsed.torn_tail.is_some() {
         eprintln!(
             "{}: dropping a torn last line ({} bytes) left by an interrupted run",
             file_path.display(),
-            tail.len()
+            existing.len() - parsed.valid_len
         );
     }
-    let plan = results::plan_resume(&all, &selected, &parsed.records)
+    let lookup = study.case_lookup();
+    let plan = results::plan_resume_by(lookup.len(), |c| lookup.get(c), &selected, &parsed.records)
         .with_context(|| format!("{}", file_path.display()))?;
+    drop(lookup);
+    if plan.repeats > 0 {
+        eprintln!(
+            "{}: {} repeated identical record(s) kept once",
+            file_path.display(),
+            plan.repeats
+        );
+    }
     file.set_len(parsed.valid_len as u64)
         .with_context(|| format!("cannot truncate {}", file_path.display()))?;
 
@@ -221,7 +232,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
         study.name,
         selected.len(),
         if args.shard.is_some() {
-            format!(" in shard {shard} of {}", all.len())
+            format!(" in shard {shard} of {n_all}")
         } else {
             String::new()
         },
@@ -260,7 +271,9 @@ pub fn run(args: SweepArgs) -> Result<()> {
 
     // Finalise: sorted by case id, so the file's bytes do not depend on scheduling or resumes.
     let text = read(&file_path)?;
-    let records = results::parse(&text)?.records;
+    let records = results::parse(&text)
+        .and_then(|p| results::merge(&[(file_path.display().to_string(), p.records)]))
+        .with_context(|| format!("{}", file_path.display()))?;
     atomic::write(&file_path, results::to_jsonl(&records).as_bytes())?;
     drop(file);
     if args.shard.is_some() {
@@ -274,6 +287,67 @@ pub fn run(args: SweepArgs) -> Result<()> {
         return Ok(());
     }
     write_outputs(&loaded, &records, &out, args.top)
+}
+
+/// Name of the fingerprint file stored beside a results file.
+fn fingerprint_path(results: &Path) -> PathBuf {
+    let mut name = results.file_name().unwrap_or_default().to_os_string();
+    name.push(".fingerprint");
+    results.with_file_name(name)
+}
+
+/// Refuse to resume into results computed from other inputs: compare the stored fingerprint with
+/// the current one, or store it when the results file is new. Results without a fingerprint are
+/// refused too (nothing says what produced them).
+fn check_fingerprint(loaded: &LoadedStudy, results_path: &Path) -> Result<()> {
+    let now = Fingerprint::new(
+        &loaded.study,
+        loaded.scenario_text.as_bytes(),
+        &loaded.capture,
+        env!("CARGO_PKG_VERSION"),
+    );
+    let fp_path = fingerprint_path(results_path);
+    let fresh = format!(
+        "to start fresh, delete {} and {} or choose another --out",
+        results_path.display(),
+        fp_path.display()
+    );
+    match fs::read(&fp_path) {
+        Ok(bytes) => {
+            let stored = std::str::from_utf8(&bytes)
+                .map_err(|e| e.to_string())
+                .and_then(Fingerprint::from_json)
+                .map_err(|e| {
+                    anyhow::anyhow!(
+                        "{}: not a results fingerprint ({}); {fresh}",
+                        fp_path.display(),
+                        truncate(&e, 200)
+                    )
+                })?;
+            let changes = stored.changes(&now);
+            if !changes.is_empty() {
+                bail!(
+                    "{} was computed from other inputs: {} changed since; {fresh}",
+                    results_path.display(),
+                    changes.join(", ")
+                );
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            let has_records = fs::metadata(results_path).is_ok_and(|m| m.len() > 0);
+            if has_records {
+                bail!(
+                    "{} has results but no fingerprint ({}), so nothing says which inputs produced \
+                     them; {fresh}",
+                    results_path.display(),
+                    fp_path.display()
+                );
+            }
+            atomic::write(&fp_path, now.to_json().as_bytes())
+        }
+        Err(e) => Err(e).with_context(|| format!("cannot read {}", fp_path.display())),
+    }
 }
 
 fn truncate(s: &str, n: usize) -> String {
@@ -368,17 +442,20 @@ pub fn merge(args: MergeArgs) -> Result<()> {
         return Ok(());
     };
     let loaded = load_study(study_path)?;
-    let all = loaded.study.cases();
-    results::plan_resume(&all, &all, &merged).context("merged records vs the study")?;
+    let lookup = loaded.study.case_lookup();
+    let n_all = lookup.len();
+    results::plan_resume_by(n_all, |c| lookup.get(c), &[], &merged)
+        .context("merged records vs the study")?;
+    drop(lookup);
     atomic::write(&path, results::to_jsonl(&merged).as_bytes())?;
-    let missing = all.len() - merged.len();
+    let missing = n_all - merged.len();
     out!(
         "merged {} records from {} files into {} ({} of {} cases{})",
         merged.len(),
         args.files.len(),
         path.display(),
         merged.len(),
-        all.len(),
+        n_all,
         if missing > 0 {
             format!(", {missing} missing: rerun the unfinished shards")
         } else {

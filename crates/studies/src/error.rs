@@ -71,6 +71,16 @@ pub enum ResultsError {
         case: u64,
         n_cases: usize,
     },
+    /// Two different records for one case id in one file (record numbers count complete records).
+    #[error(
+        "case {case}: record {first_line} and record {second_line} disagree (a copied or edited \
+         line; keep one of them, or start fresh in a new --out directory)"
+    )]
+    Duplicate {
+        case: u64,
+        first_line: usize,
+        second_line: usize,
+    },
     /// Two records for one case id that disagree.
     #[error("case {case}: conflicting records in {first} and {second}")]
     Conflict {

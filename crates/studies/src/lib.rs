@@ -3,6 +3,7 @@
 pub mod capture;
 pub mod case;
 pub mod error;
+pub mod fingerprint;
 pub mod prng;
 pub mod recommend;
 pub mod reduce;

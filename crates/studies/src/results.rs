@@ -21,6 +21,28 @@ pub struct ParsedResults {
     pub torn_tail: Option<String>,
 }
 
+/// Read a results file's bytes. Everything after the last newline is the torn tail whatever its
+/// bytes (a write cut inside a multi-byte character leaves invalid UTF-8 there); a complete line
+/// that is not UTF-8 is corruption.
+pub fn parse_bytes(bytes: &[u8]) -> Result<ParsedResults, ResultsError> {
+    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let text = std::str::from_utf8(&bytes[..complete]).map_err(|e| {
+        let line = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        ResultsError::BadLine {
+            line,
+            message: "not valid UTF-8".into(),
+        }
+    })?;
+    let mut parsed = parse(text)?;
+    if complete < bytes.len() {
+        parsed.torn_tail = Some(String::from_utf8_lossy(&bytes[complete..]).into_owned());
+    }
+    Ok(parsed)
+}
+
 /// Read a results file's text.
 pub fn parse(text: &str) -> Result<ParsedResults, ResultsError> {
     let mut records = Vec::new();
@@ -67,6 +89,10 @@ pub struct ResumePlan {
     pub todo: Vec<CaseSpec>,
     /// Case ids already recorded.
     pub done: BTreeSet<u64>,
+    /// The records with identical repeats dropped (the first copy kept), in file order.
+    pub records: Vec<CaseRecord>,
+    /// How many identical repeats were dropped.
+    pub repeats: usize,
 }
 
 /// Check every record against the study and list the cases still to run. `cases` is the full case
@@ -76,14 +102,51 @@ pub fn plan_resume(
     selected: &[CaseSpec],
     records: &[CaseRecord],
 ) -> Result<ResumePlan, ResultsError> {
+    plan_resume_by(
+        all_cases.len(),
+        |case| {
+            usize::try_from(case)
+                .ok()
+                .and_then(|i| all_cases.get(i))
+                .cloned()
+        },
+        selected,
+        records,
+    )
+}
+
+/// [`plan_resume`] with the study's cases given by a lookup (`Study::case_lookup`), so a grid is
+/// never built whole. Records are checked as `merge` checks them: identical repeats of a case are
+/// kept once, two different records for one case are an error naming both lines.
+pub fn plan_resume_by(
+    n_cases: usize,
+    case_of: impl Fn(u64) -> Option<CaseSpec>,
+    selected: &[CaseSpec],
+    records: &[CaseRecord],
+) -> Result<ResumePlan, ResultsError> {
     let mut done = BTreeSet::new();
+    let mut first: BTreeMap<u64, (usize, String)> = BTreeMap::new();
+    let mut kept = Vec::with_capacity(records.len());
+    let mut repeats = 0;
     for (i, r) in records.iter().enumerate() {
         let line = i + 1;
-        let Some(spec) = all_cases.get(r.case as usize) else {
+        let text = r.to_line();
+        if let Some((first_line, existing)) = first.get(&r.case) {
+            if *existing == text {
+                repeats += 1;
+                continue;
+            }
+            return Err(ResultsError::Duplicate {
+                case: r.case,
+                first_line: *first_line,
+                second_line: line,
+            });
+        }
+        let Some(spec) = case_of(r.case) else {
             return Err(ResultsError::UnknownCase {
                 line,
                 case: r.case,
-                n_cases: all_cases.len(),
+                n_cases,
             });
         };
         let expected = spec.param_map();
@@ -96,13 +159,20 @@ pub fn plan_resume(
             });
         }
         done.insert(r.case);
+        first.insert(r.case, (line, text));
+        kept.push(r.clone());
     }
     let todo = selected
         .iter()
         .filter(|c| !done.contains(&c.case))
         .cloned()
         .collect();
-    Ok(ResumePlan { todo, done })
+    Ok(ResumePlan {
+        todo,
+        done,
+        records: kept,
+        repeats,
+    })
 }
 
 /// Parameters match bit for bit (they went through the same JSON round trip).

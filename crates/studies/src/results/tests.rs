@@ -104,3 +104,61 @@ fn records_round_trip_through_a_line() {
         assert_eq!(back, r);
     }
 }
+
+#[test]
+fn resume_keeps_an_identical_repeated_record_once() {
+    let cases: Vec<CaseSpec> = (0..3).map(|i| spec(i, i as f64)).collect();
+    let r = record(1, 1.0, None);
+    let plan = plan_resume(
+        &cases,
+        &cases,
+        &[r.clone(), record(0, 0.0, None), r.clone()],
+    )
+    .unwrap();
+    assert_eq!(plan.repeats, 1);
+    assert_eq!(plan.records.len(), 2);
+    assert_eq!(plan.todo.iter().map(|c| c.case).collect::<Vec<_>>(), [2]);
+}
+
+#[test]
+fn resume_refuses_conflicting_records_for_one_case() {
+    let cases: Vec<CaseSpec> = (0..3).map(|i| spec(i, i as f64)).collect();
+    let err = plan_resume(
+        &cases,
+        &cases,
+        &[
+            record(1, 1.0, None),
+            record(0, 0.0, None),
+            record(1, 1.0, Some("boom")),
+        ],
+    )
+    .unwrap_err();
+    assert_eq!(
+        err,
+        ResultsError::Duplicate {
+            case: 1,
+            first_line: 1,
+            second_line: 3
+        }
+    );
+    assert!(err.to_string().contains("record 1 and record 3"), "{err}");
+}
+
+#[test]
+fn invalid_utf8_torn_tail_is_dropped() {
+    let good = record(0, 1.0, None).to_line();
+    let mut bytes = good.clone().into_bytes();
+    bytes.extend_from_slice(b"{\"case\": 1, \"error\": \"\xc3");
+    let parsed = parse_bytes(&bytes).unwrap();
+    assert_eq!(parsed.records.len(), 1);
+    assert_eq!(parsed.valid_len, good.len());
+    assert!(parsed.torn_tail.is_some());
+    // Invalid UTF-8 inside a complete line is corruption, reported with its line.
+    let mut bad = good.into_bytes();
+    bad.extend_from_slice(b"\xff\n");
+    let err = parse_bytes(&bad).unwrap_err();
+    assert!(
+        matches!(err, ResultsError::BadLine { line: 2, .. }),
+        "{err}"
+    );
+}
