@@ -133,6 +133,7 @@ pub fn sweep_trajectory(
         (EngineKind::Rapier, coupling) => {
             let mut opts = rapier_engine::RapierOptions::for_coupling(coupling);
             opts.posture = false;
+            opts.check_sizes(s).map_err(|e| e.to_string())?;
             rapier_engine::run(s, &opts)
                 .map(|run| run.trajectory)
                 .map_err(|e| e.to_string())

@@ -29,6 +29,7 @@ pub fn e_method(o: &RapierOptions) -> &'static str {
 
 /// Runs rapier with `options` (the progress callback is called at every output instant).
 pub fn run_with(s: &Scenario, options: &RapierOptions) -> Result<RapierRun> {
+    options.check_sizes(s)?;
     Ok(rapier_engine::run(s, options)?)
 }
 

@@ -26,6 +26,16 @@ pub enum EngineError {
         /// Its value.
         value: f64,
     },
+    /// A size the run would allocate or step through is beyond its limit.
+    #[error("`{field}` = {value}: {problem}")]
+    TooLarge {
+        /// Scenario field (or option) that sets the size.
+        field: String,
+        /// Its value.
+        value: String,
+        /// The size it gives and the limit.
+        problem: String,
+    },
     /// Bad engine options.
     #[error("option `{option}`: {problem}")]
     Option {

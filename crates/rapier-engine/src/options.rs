@@ -97,6 +97,73 @@ impl RapierOptions {
         }
     }
 
+    /// Checks the sizes a run of `scenario` with these options would allocate or step through,
+    /// before anything is built: steps (`duration / dt`) against [`MAX_STEPS`], recorded samples
+    /// against [`scenario::MAX_OUTPUT_SAMPLES`], ring facets against [`MAX_RING_FACETS`]. The error
+    /// names the scenario field, its value and the limit.
+    pub fn check_sizes(&self, scenario: &scenario::Scenario) -> Result<(), EngineError> {
+        self.validate()?;
+        let too_large = |field: &str, value: f64, what: String| EngineError::TooLarge {
+            field: field.to_string(),
+            value: short(value),
+            problem: what,
+        };
+        let (duration, field) = match self.duration {
+            Some(d) => (d, "duration (run length)"),
+            None => (scenario.sim.duration, "sim.duration"),
+        };
+        let steps = (duration / self.dt).round();
+        if !(steps <= MAX_STEPS as f64) {
+            return Err(too_large(
+                field,
+                duration,
+                format!(
+                    "{steps:.4e} rapier steps of {} s; at most {MAX_STEPS} are allowed \
+                     (docs/limits.md)",
+                    self.dt
+                ),
+            ));
+        }
+        if steps < 1.0 {
+            return Err(too_large(
+                field,
+                duration,
+                format!(
+                    "shorter than one rapier step of {} s: a run needs at least two samples",
+                    self.dt
+                ),
+            ));
+        }
+        let every = (scenario.sim.output_interval / self.dt).round().max(1.0);
+        let samples = (steps / every).floor() + 2.0;
+        if !(samples <= scenario::MAX_OUTPUT_SAMPLES as f64) {
+            return Err(too_large(
+                "sim.output_interval",
+                scenario.sim.output_interval,
+                format!(
+                    "{samples:.4e} samples at rapier's step {} s; at most {} are allowed \
+                     (docs/limits.md)",
+                    self.dt,
+                    scenario::MAX_OUTPUT_SAMPLES
+                ),
+            ));
+        }
+        let radius = scenario.satellite.ring.radius;
+        let facets = ring_facets(radius, self.ring_faceting_tolerance);
+        if !(facets <= MAX_RING_FACETS as f64) {
+            return Err(too_large(
+                "satellite.ring.diameter",
+                2.0 * radius,
+                format!(
+                    "needs {facets:.4e} ring facets for a faceting error below {} m; at most \
+                     {MAX_RING_FACETS} are allowed (docs/limits.md)",
+                    self.ring_faceting_tolerance
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks the options.
     pub fn validate(&self) -> Result<(), EngineError> {
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.01) {
@@ -126,5 +193,27 @@ impl RapierOptions {
             }
         }
         Ok(())
+    }
+}
+
+/// Most rapier steps one run may take (`duration / dt`; 8,000 for the STS-49 scenario).
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// Most edges of the faceted ring (about 330 for the STS-49 ring at 0.1 mm).
+pub const MAX_RING_FACETS: usize = 100_000;
+
+/// The facet count [`crate::shapes::ring_segments_for_tolerance`] would pick, as a float that may
+/// be infinite (a ring of 1e308 m), so it can be checked before it is turned into a size.
+fn ring_facets(radius: f64, tolerance: f64) -> f64 {
+    let x = (1.0 - (tolerance / radius).min(1.0)).acos();
+    (std::f64::consts::PI / x).ceil().max(3.0)
+}
+
+fn short(x: f64) -> String {
+    let plain = format!("{x}");
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
     }
 }

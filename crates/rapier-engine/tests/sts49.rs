@@ -251,3 +251,30 @@ fn posture_rates_are_the_derivative_of_the_recorded_posture() {
         "the arms must move for the test to mean anything ({moving} rad/s)"
     );
 }
+
+#[test]
+fn rapier_sizes_are_checked_before_anything_is_allocated() {
+    let opts = RapierOptions::for_coupling(Coupling::Kinematic);
+    let check = |sets: &[(&str, &str)]| {
+        opts.check_sizes(&scenario_with(sets))
+            .unwrap_err()
+            .to_string()
+    };
+    let e = check(&[("sim.duration", "20000"), ("sim.output_interval", "1")]);
+    assert!(
+        e.starts_with("`sim.duration` = 20000: 2.0000e7 rapier steps") && e.contains("10000000"),
+        "{e}"
+    );
+    let e = check(&[("satellite.ring.diameter", "1e308")]);
+    assert!(
+        e.starts_with("`satellite.ring.diameter` = 1e308: needs inf ring facets")
+            && e.contains("100000"),
+        "{e}"
+    );
+    let e = check(&[("sim.duration", "1e-4"), ("sim.output_interval", "1e-4")]);
+    assert!(
+        e.starts_with("`sim.duration` = 0.0001: shorter than one rapier step"),
+        "{e}"
+    );
+    opts.check_sizes(&scenario_with(&[])).unwrap();
+}

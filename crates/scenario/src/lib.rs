@@ -14,6 +14,11 @@ pub use model::*;
 pub use validate::combine_parts;
 
 /// The `format.value` this crate reads.
+/// Most trajectory samples a run may record (`sim.duration / sim.output_interval` + 1), checked
+/// when the scenario is validated, before an engine allocates them (the STS-49 scenario records
+/// 801; docs/limits.md).
+pub const MAX_OUTPUT_SAMPLES: usize = 200_000;
+
 pub const FORMAT: &str = "eva-sandbox scenario 1";
 
 impl Scenario {

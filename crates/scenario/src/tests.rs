@@ -79,3 +79,25 @@ fn unknown_choice_names_what_and_the_spellings() {
         "unknown integrator `rk5`: expected `adaptive` or `rk4`"
     );
 }
+
+#[test]
+fn output_sample_count_is_checked_before_an_engine_allocates() {
+    for (path, value) in [
+        ("sim.duration", "1e308"),
+        ("sim.output_interval", "1e-300"),
+        ("sim.output_interval", "1e-7"),
+    ] {
+        let text = crate::apply_overrides(ASSET, &[(path, value)]).unwrap();
+        let e = Scenario::from_json_str(&text, "assets/sts49.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("assets/sts49.json: `sim.output_interval` = ") && e.contains("200000"),
+            "{path}={value}: {e}"
+        );
+        assert!(e.len() < 300, "{e}");
+    }
+    let ok = crate::apply_overrides(ASSET, &[("sim.output_interval", "8e-5")]).unwrap();
+    let s = Scenario::from_json_str(&ok, "assets/sts49.json").unwrap();
+    assert_eq!((s.sim.duration / s.sim.output_interval).round(), 100_000.0);
+}

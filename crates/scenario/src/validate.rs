@@ -49,8 +49,15 @@ struct Ctx<'a> {
     origin: &'a str,
 }
 
+/// A number as the user wrote it, or in exponent form when the plain form is long (`1e308` has
+/// 309 digits written out).
 fn fmt_num(x: f64) -> String {
-    format!("{x}")
+    let plain = format!("{x}");
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
 }
 
 fn fmt_slice(xs: &[f64]) -> String {
@@ -331,6 +338,20 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             "sim.output_interval",
             fmt_num(s.output_interval.value),
             format!("must be <= `sim.duration` = {}", s.duration.value),
+        ));
+    }
+    // Compared as floats: the quotient may be far beyond any integer type.
+    let samples = (duration / output_interval).round() + 1.0;
+    if !(samples <= crate::MAX_OUTPUT_SAMPLES as f64) {
+        return Err(cx.value_err(
+            "sim.output_interval",
+            fmt_num(s.output_interval.value),
+            format!(
+                "gives {samples:.4e} output samples over `sim.duration` = {}; at most {} are \
+                 allowed (docs/limits.md)",
+                fmt_num(s.duration.value),
+                crate::MAX_OUTPUT_SAMPLES
+            ),
         ));
     }
     let rtol = cx.scalar(&s.rtol, "sim.rtol", "1", Positive)?;
