@@ -44,3 +44,59 @@ pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Result<()>) 
 pub fn write(path: &Path, bytes: &[u8]) -> Result<()> {
     write_with(path, |w| Ok(w.write_all(bytes)?))
 }
+
+/// Writes `path` through `fill`, which is given a temporary path in the same directory with the
+/// same extension (`.<name>.<pid>.partial.<ext>`: plot backends pick the format from the extension)
+/// and must create the file there. The file is then synced and renamed over `path`; on any error
+/// the temporary file is removed and the target is untouched.
+pub fn write_via_path(path: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    let name = path
+        .file_name()
+        .with_context(|| format!("{} has no file name", path.display()))?
+        .to_string_lossy()
+        .into_owned();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.{}.partial{ext}", std::process::id()));
+    let result = (|| -> Result<()> {
+        fill(&tmp)?;
+        std::fs::File::open(&tmp)
+            .and_then(|f| f.sync_all())
+            .with_context(|| format!("syncing {}", tmp.display()))?;
+        std::fs::rename(&tmp, path).with_context(|| format!("renaming into {}", path.display()))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn failed_write_via_path_leaves_neither_target_nor_partial_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("plot.png");
+        std::fs::write(&target, b"old").unwrap();
+        let err = write_via_path(&target, |tmp| {
+            assert_eq!(tmp.extension().unwrap(), "png");
+            std::fs::write(tmp, b"half")?;
+            anyhow::bail!("the backend failed")
+        })
+        .unwrap_err();
+        assert!(format!("{err:#}").contains("the backend failed"), "{err:#}");
+        assert_eq!(std::fs::read(&target).unwrap(), b"old");
+        let names: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["plot.png"]);
+        write_via_path(&target, |tmp| Ok(std::fs::write(tmp, b"new")?)).unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+}

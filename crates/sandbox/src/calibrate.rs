@@ -114,8 +114,6 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
              the satellite at 0.8 s'); docs/model.md 'Initial state'"
         )),
     )?;
-    crate::atomic::write(&args.scenario, text_gap_doc.as_bytes())?;
-    println!("wrote initial.gap = {gap:.6} m into {origin}");
     let (mut calibrated, _) = with_value(&text_gap, path.as_str(), value, &origin)?;
     calibrated = scenario::set_value(
         &calibrated,
@@ -126,11 +124,37 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
         )),
     )
     .or_else(|_| -> Result<String> { Ok(calibrated.clone()) })?;
+    // Both outputs are complete and valid before any file is touched; the input is backed up
+    // before it is replaced, and every write goes through a temporary file and a rename.
+    let _ = Scenario::from_json_str(&text_gap_doc, &origin)?;
     let _ = Scenario::from_json_str(&calibrated, &args.calibrated.display().to_string())?;
+    let backup = backup_path(&args.scenario);
+    crate::atomic::write(&backup, text.as_bytes())?;
     crate::atomic::write(&args.calibrated, calibrated.as_bytes())?;
     println!(
         "wrote the calibrated variant to {}",
         args.calibrated.display()
     );
+    crate::atomic::write(&args.scenario, text_gap_doc.as_bytes())?;
+    println!(
+        "wrote initial.gap = {gap:.6} m into {origin} (the previous file is kept as {})",
+        backup.display()
+    );
     Ok(())
+}
+
+/// Where `calibrate` keeps the scenario file it rewrites: `<name>.bak` beside it.
+pub fn backup_path(scenario: &std::path::Path) -> PathBuf {
+    let mut name = scenario.file_name().unwrap_or_default().to_os_string();
+    name.push(".bak");
+    scenario.with_file_name(name)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn calibrate_backup_sits_beside_the_input() {
+        let p = super::backup_path(std::path::Path::new("assets/sts49.json"));
+        assert_eq!(p, std::path::Path::new("assets/sts49.json.bak"));
+    }
 }

@@ -6,7 +6,7 @@
 use std::path::Path;
 use std::sync::Once;
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -90,7 +90,13 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Resul
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("plotting `{}`: {e:?}", fig.stem);
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| {
+        anyhow!(
+            "cannot draw the plot `{}`: {}",
+            fig.stem,
+            crate::plots::sentence(&e)
+        )
+    };
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(&fig.title, ("sans-serif", 22)).map_err(err)?;
     let areas = root.split_evenly((fig.panels.len().max(1), 1));
@@ -148,15 +154,32 @@ pub fn render(fig: &Figure, dir: &Path) -> Result<()> {
     let height = 50 + PANEL_HEIGHT * fig.panels.len().max(1) as u32;
     let svg = dir.join(format!("{}.svg", fig.stem));
     let png = dir.join(format!("{}.png", fig.stem));
-    draw(
-        SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area(),
-        fig,
-    )
-    .with_context(|| format!("writing {}", svg.display()))?;
-    draw(
-        BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area(),
-        fig,
-    )
-    .with_context(|| format!("writing {}", png.display()))?;
+    crate::atomic::write_via_path(&svg, |tmp| {
+        draw(
+            SVGBackend::new(tmp, (WIDTH, height)).into_drawing_area(),
+            fig,
+        )
+    })?;
+    crate::atomic::write_via_path(&png, |tmp| {
+        draw(
+            BitMapBackend::new(tmp, (WIDTH, height)).into_drawing_area(),
+            fig,
+        )
+    })?;
     Ok(())
+}
+
+/// A plotting error as a sentence: the innermost message of the backend's error chain (for a
+/// file error, the operating system's message), not its debug form.
+pub fn sentence(e: &dyn std::error::Error) -> String {
+    let mut inner: &dyn std::error::Error = e;
+    while let Some(next) = inner.source() {
+        inner = next;
+    }
+    let text = inner.to_string();
+    if text.is_empty() {
+        e.to_string()
+    } else {
+        text
+    }
 }

@@ -49,8 +49,8 @@ fn viridis(v: f64, lo: f64, hi: f64) -> RGBColor {
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
-fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("plotting: {e:?}")
+fn err<E: std::error::Error>(e: E) -> anyhow::Error {
+    anyhow!("cannot draw the plot: {}", crate::plots::sentence(&e))
 }
 
 const SIZE: (u32, u32) = (900, 560);
@@ -288,20 +288,21 @@ fn both(
     draw_png: impl Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<()>,
 ) -> Result<()> {
     let svg = base.with_extension("svg");
-    {
-        let root = SVGBackend::new(&svg, SIZE).into_drawing_area();
+    crate::atomic::write_via_path(&svg, |tmp| {
+        let root = SVGBackend::new(tmp, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         draw(&root)?;
         root.present().map_err(err)?;
-    }
+        Ok(())
+    })?;
     let png = base.with_extension("png");
-    {
-        let root = BitMapBackend::new(&png, SIZE).into_drawing_area();
+    crate::atomic::write_via_path(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         draw_png(&root)?;
         root.present().map_err(err)?;
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 fn metric(records: &[CaseRecord], name: &str) -> Vec<Option<f64>> {
