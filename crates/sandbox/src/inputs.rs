@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{anyhow, bail, Context, Result};
 use report::{BudgetConstants, Published};
 use scenario::Scenario;
 
@@ -41,13 +41,24 @@ pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Loaded> {
         .iter()
         .map(|s| parse_set(s))
         .collect::<Result<Vec<_>>>()?;
-    let text = if overrides.is_empty() {
-        text
-    } else {
-        scenario::apply_overrides(&text, &overrides)?
-    };
-    let scenario = Scenario::from_json_str(&text, &origin)?;
-    Ok(Loaded { scenario, origin })
+    if overrides.is_empty() {
+        let scenario = Scenario::from_json_str(&text, &origin)?;
+        return Ok(Loaded { scenario, origin });
+    }
+    let edited =
+        scenario::apply_overrides(&text, &overrides).map_err(|e| anyhow!("{origin}: {e}"))?;
+    match Scenario::from_json_str(&edited, &origin) {
+        Ok(scenario) => Ok(Loaded { scenario, origin }),
+        // A shape error's line and column refer to the rewritten text: report the same error
+        // from the user's file when it has it there.
+        Err(e @ scenario::ScenarioError::Format { .. }) => {
+            match Scenario::from_json_str(&text, &origin) {
+                Err(original @ scenario::ScenarioError::Format { .. }) => Err(original.into()),
+                _ => Err(e.into()),
+            }
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// Reads the published results.

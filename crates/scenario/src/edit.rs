@@ -44,6 +44,15 @@ pub fn get_value(text: &str, path: &str) -> Result<Value, ScenarioError> {
 }
 
 fn parse(text: &str) -> Result<Value, ScenarioError> {
+    // Checked before the edit: the rewritten text would keep only the last copy.
+    if let Some((path, key)) = crate::dupkeys::first_duplicate_key(text) {
+        return Err(ScenarioError::Override {
+            path: if path.is_empty() { ".".into() } else { path },
+            problem: format!(
+                "duplicate key `{key}` in the scenario text (each key may appear once)"
+            ),
+        });
+    }
     serde_json::from_str(text).map_err(|e| ScenarioError::Override {
         path: ".".to_string(),
         problem: format!("the scenario text is not JSON: {e}"),

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod dupkeys;
 pub mod edit;
 mod error;
 mod model;
@@ -25,6 +26,13 @@ impl Scenario {
     /// Parses and validates a scenario. `origin` names the text's source in error messages
     /// (usually the file path, e.g. `assets/sts49.json`).
     pub fn from_json_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        if let Some((path, key)) = dupkeys::first_duplicate_key(text) {
+            return Err(ScenarioError::Format {
+                origin: origin.to_string(),
+                path: if path.is_empty() { ".".into() } else { path },
+                message: format!("duplicate key `{key}` (each key may appear once)"),
+            });
+        }
         let mut de = serde_json::Deserializer::from_str(text);
         let raw: raw::RawScenario =
             serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Format {

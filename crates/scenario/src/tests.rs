@@ -101,3 +101,25 @@ fn output_sample_count_is_checked_before_an_engine_allocates() {
     let s = Scenario::from_json_str(&ok, "assets/sts49.json").unwrap();
     assert_eq!((s.sim.duration / s.sim.output_interval).round(), 100_000.0);
 }
+
+#[test]
+fn duplicate_keys_are_rejected_with_their_path_also_through_overrides() {
+    // A second, valid copy of a joint entry after the first.
+    let needle = "\"joints\": {";
+    let at = ASSET.find(needle).unwrap() + needle.len();
+    let dup = format!("{} \"x\": 1, \"x\": 2,{}", &ASSET[..at], &ASSET[at..]);
+    let e = Scenario::from_json_str(&dup, "f.json")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "f.json: `astronaut.joints`: duplicate key `x` (each key may appear once)"
+    );
+    let e = crate::apply_overrides(&dup, &[("contact.k_normal", "2000")])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`astronaut.joints`") && e.contains("duplicate key `x`"),
+        "{e}"
+    );
+}
