@@ -188,6 +188,27 @@ impl LineCounter<'_> {
     }
 }
 
+/// Largest |joint angle| a motion CSV may hold, deg (two full turns: beyond it the value is not
+/// a posture but a typo or an overflow).
+pub const MAX_ANGLE_DEG: f64 = 720.0;
+/// Largest |joint rate| a motion CSV may hold, deg/s.
+pub const MAX_RATE_DEG_S: f64 = 1e6;
+/// Largest |joint acceleration| a motion CSV may hold, deg/s^2.
+pub const MAX_ACCEL_DEG_S2: f64 = 1e9;
+
+/// A cell as echoed in an error: at most 40 characters.
+fn cut(c: &str) -> String {
+    if c.chars().count() <= 40 {
+        c.to_string()
+    } else {
+        format!(
+            "{}... ({} characters)",
+            c.chars().take(40).collect::<String>(),
+            c.len()
+        )
+    }
+}
+
 /// Parse a motion CSV (see the module docs). `dof_names` are the 31 coordinate names.
 pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, MotionError> {
     let mut records = records(text);
@@ -232,16 +253,31 @@ pub fn parse_motion_csv(text: &str, dof_names: &[String]) -> Result<Motion, Moti
         }
         let mut row = Vec::with_capacity(cells.len());
         for (k, c) in cells.iter().enumerate() {
+            let shown = cut(c);
             let v: f64 = c.parse().map_err(|_| MotionError::Cell {
                 line,
                 column: expected[k].clone(),
-                problem: format!("`{c}` is not a number"),
+                problem: format!("`{shown}` is not a number"),
             })?;
             if !v.is_finite() {
                 return Err(MotionError::Cell {
                     line,
                     column: expected[k].clone(),
-                    problem: format!("`{c}` is not finite"),
+                    problem: format!("`{shown}` is not finite"),
+                });
+            }
+            // Column 0 is time; then angles, rates, accelerations (31 each).
+            let (limit, unit) = match k {
+                0 => (f64::INFINITY, "s"),
+                k if k <= n => (MAX_ANGLE_DEG, "deg"),
+                k if k <= 2 * n => (MAX_RATE_DEG_S, "deg/s"),
+                _ => (MAX_ACCEL_DEG_S2, "deg/s^2"),
+            };
+            if v.abs() > limit {
+                return Err(MotionError::Cell {
+                    line,
+                    column: expected[k].clone(),
+                    problem: format!("{v:e} {unit} is outside +-{limit:e} {unit}"),
                 });
             }
             row.push(v);

@@ -313,3 +313,30 @@ fn motion_csv_in_degrees_round_trips_through_the_solver() {
         }
     );
 }
+
+#[test]
+fn motion_csv_out_of_domain_values_are_refused_with_their_column() {
+    let scn = scenario();
+    let names = scn.astronaut.dof_names();
+    let mut header = vec!["t".to_string()];
+    header.extend(names.iter().cloned());
+    let row = |k0: usize, v: &str| -> String {
+        std::iter::once("0".to_string())
+            .chain((0..names.len()).map(|k| if k == k0 { v.into() } else { "0".into() }))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let text = format!("{}\n{}\n", header.join(","), row(2, "1e308"));
+    let err = parse_motion_csv(&text, &names).unwrap_err().to_string();
+    assert_eq!(
+        err,
+        "motion csv line 2, column `l_ankle.pitch`: 1e308 deg is outside +-7.2e2 deg"
+    );
+    let long = "9".repeat(100_000) + "x";
+    let text = format!("{}\n{}\n", header.join(","), row(2, &long));
+    let err = parse_motion_csv(&text, &names).unwrap_err().to_string();
+    assert!(
+        err.len() < 200 && err.contains("(100001 characters)"),
+        "{err}"
+    );
+}
