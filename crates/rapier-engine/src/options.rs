@@ -113,7 +113,7 @@ impl RapierOptions {
             None => (scenario.sim.duration, "sim.duration"),
         };
         let steps = (duration / self.dt).round();
-        if !(steps <= MAX_STEPS as f64) {
+        if steps.is_nan() || steps > MAX_STEPS as f64 {
             return Err(too_large(
                 field,
                 duration,
@@ -136,7 +136,7 @@ impl RapierOptions {
         }
         let every = (scenario.sim.output_interval / self.dt).round().max(1.0);
         let samples = (steps / every).floor() + 2.0;
-        if !(samples <= scenario::MAX_OUTPUT_SAMPLES as f64) {
+        if samples.is_nan() || samples > scenario::MAX_OUTPUT_SAMPLES as f64 {
             return Err(too_large(
                 "sim.output_interval",
                 scenario.sim.output_interval,
@@ -150,7 +150,7 @@ impl RapierOptions {
         }
         let radius = scenario.satellite.ring.radius;
         let facets = ring_facets(radius, self.ring_faceting_tolerance);
-        if !(facets <= MAX_RING_FACETS as f64) {
+        if facets.is_nan() || facets > MAX_RING_FACETS as f64 {
             return Err(too_large(
                 "satellite.ring.diameter",
                 2.0 * radius,

@@ -342,7 +342,7 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
     }
     // Compared as floats: the quotient may be far beyond any integer type.
     let samples = (duration / output_interval).round() + 1.0;
-    if !(samples <= crate::MAX_OUTPUT_SAMPLES as f64) {
+    if samples.is_nan() || samples > crate::MAX_OUTPUT_SAMPLES as f64 {
         return Err(cx.value_err(
             "sim.output_interval",
             fmt_num(s.output_interval.value),
