@@ -123,3 +123,16 @@ fn duplicate_keys_are_rejected_with_their_path_also_through_overrides() {
         "{e}"
     );
 }
+
+#[test]
+fn step_bound_error_names_the_contact_constants_it_comes_from() {
+    let text = crate::apply_overrides(ASSET, &[("contact.k_normal", "1e308")]).unwrap();
+    let e = Scenario::from_json_str(&text, "assets/sts49.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`sim.max_step`") && e.contains("`contact.k_normal`"),
+        "{e}"
+    );
+    assert!(e.len() < 400, "{e}");
+}

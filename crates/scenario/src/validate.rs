@@ -329,6 +329,11 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
     })
 }
 
+/// What the contact time scale comes from, for the step-bound messages: a stiffness of 1e308 is
+/// reported against the step it bounds, so the message says where the bound comes from.
+const TAU_SOURCES: &str = "set by `contact.k_normal`, `contact.k_radial`, `contact.b_normal`, \
+                           `contact.b_radial` and the bar and satellite masses";
+
 fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
     use Check::*;
     let duration = cx.scalar(&s.duration, "sim.duration", "s", Positive)?;
@@ -366,7 +371,8 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             "sim.max_step",
             fmt_num(s.max_step.value),
             format!(
-                "must be <= {max_step_bound:.4e} s (1/2 of the contact time scale {tau:.4e} s)"
+                "must be <= {max_step_bound:.4e} s (1/2 of the contact time scale {tau:.4e} s, \
+                 {TAU_SOURCES})"
             ),
         ));
     }
@@ -376,7 +382,10 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         return Err(cx.value_err(
             "sim.rk4_dt",
             fmt_num(s.rk4_dt.value),
-            format!("must be <= {dt_bound:.4e} s (1/20 of the contact time scale {tau:.4e} s)"),
+            format!(
+                "must be <= {dt_bound:.4e} s (1/20 of the contact time scale {tau:.4e} s, \
+                 {TAU_SOURCES})"
+            ),
         ));
     }
     let choice = |c: &Choice, path: &str, options: &[&str]| -> Result<usize, ScenarioError> {
