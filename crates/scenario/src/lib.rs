@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod dupkeys;
 pub mod edit;
 mod error;
 mod model;
@@ -14,12 +15,24 @@ pub use model::*;
 pub use validate::combine_parts;
 
 /// The `format.value` this crate reads.
+/// Most trajectory samples a run may record (`sim.duration / sim.output_interval` + 1), checked
+/// when the scenario is validated, before an engine allocates them (the STS-49 scenario records
+/// 801; docs/limits.md).
+pub const MAX_OUTPUT_SAMPLES: usize = 200_000;
+
 pub const FORMAT: &str = "eva-sandbox scenario 1";
 
 impl Scenario {
     /// Parses and validates a scenario. `origin` names the text's source in error messages
     /// (usually the file path, e.g. `assets/sts49.json`).
     pub fn from_json_str(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
+        if let Some((path, key)) = dupkeys::first_duplicate_key(text) {
+            return Err(ScenarioError::Format {
+                origin: origin.to_string(),
+                path: if path.is_empty() { ".".into() } else { path },
+                message: format!("duplicate key `{key}` (each key may appear once)"),
+            });
+        }
         let mut de = serde_json::Deserializer::from_str(text);
         let raw: raw::RawScenario =
             serde_path_to_error::deserialize(&mut de).map_err(|e| ScenarioError::Format {

@@ -79,3 +79,60 @@ fn unknown_choice_names_what_and_the_spellings() {
         "unknown integrator `rk5`: expected `adaptive` or `rk4`"
     );
 }
+
+#[test]
+fn output_sample_count_is_checked_before_an_engine_allocates() {
+    for (path, value) in [
+        ("sim.duration", "1e308"),
+        ("sim.output_interval", "1e-300"),
+        ("sim.output_interval", "1e-7"),
+    ] {
+        let text = crate::apply_overrides(ASSET, &[(path, value)]).unwrap();
+        let e = Scenario::from_json_str(&text, "assets/sts49.json")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("assets/sts49.json: `sim.output_interval` = ") && e.contains("200000"),
+            "{path}={value}: {e}"
+        );
+        assert!(e.len() < 300, "{e}");
+    }
+    let ok = crate::apply_overrides(ASSET, &[("sim.output_interval", "8e-5")]).unwrap();
+    let s = Scenario::from_json_str(&ok, "assets/sts49.json").unwrap();
+    assert_eq!((s.sim.duration / s.sim.output_interval).round(), 100_000.0);
+}
+
+#[test]
+fn duplicate_keys_are_rejected_with_their_path_also_through_overrides() {
+    // A second, valid copy of a joint entry after the first.
+    let needle = "\"joints\": {";
+    let at = ASSET.find(needle).unwrap() + needle.len();
+    let dup = format!("{} \"x\": 1, \"x\": 2,{}", &ASSET[..at], &ASSET[at..]);
+    let e = Scenario::from_json_str(&dup, "f.json")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        "f.json: `astronaut.joints`: duplicate key `x` (each key may appear once)"
+    );
+    let e = crate::apply_overrides(&dup, &[("contact.k_normal", "2000")])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`astronaut.joints`") && e.contains("duplicate key `x`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn step_bound_error_names_the_contact_constants_it_comes_from() {
+    let text = crate::apply_overrides(ASSET, &[("contact.k_normal", "1e308")]).unwrap();
+    let e = Scenario::from_json_str(&text, "assets/sts49.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`sim.max_step`") && e.contains("`contact.k_normal`"),
+        "{e}"
+    );
+    assert!(e.len() < 400, "{e}");
+}

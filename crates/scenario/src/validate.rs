@@ -49,8 +49,15 @@ struct Ctx<'a> {
     origin: &'a str,
 }
 
+/// A number as the user wrote it, or in exponent form when the plain form is long (`1e308` has
+/// 309 digits written out).
 fn fmt_num(x: f64) -> String {
-    format!("{x}")
+    let plain = format!("{x}");
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
+    }
 }
 
 fn fmt_slice(xs: &[f64]) -> String {
@@ -385,6 +392,11 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
     })
 }
 
+/// What the contact time scale comes from, for the step-bound messages: a stiffness of 1e308 is
+/// reported against the step it bounds, so the message says where the bound comes from.
+const TAU_SOURCES: &str = "set by `contact.k_normal`, `contact.k_radial`, `contact.b_normal`, \
+                           `contact.b_radial` and the bar and satellite masses";
+
 fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
     use Check::*;
     let duration = cx.scalar(&s.duration, "sim.duration", "s", Positive)?;
@@ -394,6 +406,20 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             "sim.output_interval",
             fmt_num(s.output_interval.value),
             format!("must be <= `sim.duration` = {}", s.duration.value),
+        ));
+    }
+    // Compared as floats: the quotient may be far beyond any integer type.
+    let samples = (duration / output_interval).round() + 1.0;
+    if samples.is_nan() || samples > crate::MAX_OUTPUT_SAMPLES as f64 {
+        return Err(cx.value_err(
+            "sim.output_interval",
+            fmt_num(s.output_interval.value),
+            format!(
+                "gives {samples:.4e} output samples over `sim.duration` = {}; at most {} are \
+                 allowed (docs/limits.md)",
+                fmt_num(s.duration.value),
+                crate::MAX_OUTPUT_SAMPLES
+            ),
         ));
     }
     let rtol = cx.scalar(&s.rtol, "sim.rtol", "1", Positive)?;
@@ -408,7 +434,8 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             "sim.max_step",
             fmt_num(s.max_step.value),
             format!(
-                "must be <= {max_step_bound:.4e} s (1/2 of the contact time scale {tau:.4e} s)"
+                "must be <= {max_step_bound:.4e} s (1/2 of the contact time scale {tau:.4e} s, \
+                 {TAU_SOURCES})"
             ),
         ));
     }
@@ -418,7 +445,10 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         return Err(cx.value_err(
             "sim.rk4_dt",
             fmt_num(s.rk4_dt.value),
-            format!("must be <= {dt_bound:.4e} s (1/20 of the contact time scale {tau:.4e} s)"),
+            format!(
+                "must be <= {dt_bound:.4e} s (1/20 of the contact time scale {tau:.4e} s, \
+                 {TAU_SOURCES})"
+            ),
         ));
     }
     let choice = |c: &Choice, path: &str, options: &[&str]| -> Result<usize, ScenarioError> {
