@@ -565,7 +565,7 @@ fn differing_values(a: &Value, b: &Value, path: &str, out: &mut Vec<String>) {
 
 #[test]
 fn calibrated_variant_loads_and_changes_one_constant() {
-    // issue 4: `sandbox calibrate` reports which *single* constant brings the outcome nearest the
+    // `sandbox calibrate` reports which *single* constant brings the outcome nearest the
     // paper, as a separate scenario; everything else must stay the published set.
     let text = include_str!("../../assets/sts49-calibrated.json");
     Scenario::from_json_str(text, "assets/sts49-calibrated.json").unwrap();

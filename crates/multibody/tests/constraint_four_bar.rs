@@ -163,7 +163,7 @@ fn simulate_with(
 
 #[test]
 fn four_bar_keeps_closure_and_energy_over_8_s() {
-    const TOL_CLOSURE: f64 = 1e-9; // m, issue 2
+    const TOL_CLOSURE: f64 = 1e-9; // m: closure held to round-off over the run
     const TOL_ENERGY: f64 = 1e-10; // relative; measured 2.5e-12 at DOPRI5 tol 1e-11 with M-orthogonal projection
     let run = simulate(true, Baumgarte::OFF, 1e-11);
     let max_closure = run.closure.iter().copied().fold(0.0, f64::max);

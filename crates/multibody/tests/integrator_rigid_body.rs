@@ -112,7 +112,7 @@ const TIGHT: Dopri5 = Dopri5 {
 
 #[test]
 fn torque_free_body_conserves_energy_and_momentum_over_100_s() {
-    const TOL_INVARIANT: f64 = 1e-10; // issue 2: relative, over 100 s
+    const TOL_INVARIANT: f64 = 1e-10; // relative, over 100 s
     const TOL_QUAT_NORM: f64 = 1e-15; // projection leaves only roundoff
     let (states, norm_err) = run(TIGHT, true);
     let (e0, l0) = invariants(INERTIA, &Y0);

@@ -27,7 +27,7 @@ fn short(scn: &Scenario, duration: f64) -> DynamicOptions {
 
 #[test]
 fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
-    const TOL_CLOSURE: f64 = 1e-9; // m, issue 2
+    const TOL_CLOSURE: f64 = 1e-9; // m: closure held to round-off over the run
     const TOL_CLOSURE_ROTATION: f64 = 1e-9; // rad
                                             // ROS2 at 10 ms against DOPRI5 at the scenario tolerance: the satellite's final velocity within
                                             // 2e-3 relative, the bar's position within 2e-4 m and every joint angle within 2e-4 rad over
