@@ -235,13 +235,15 @@ fn bad_values_are_named() {
         "sim.rk4_dt",
         "0.05",
         "assets/sts49.json: `sim.rk4_dt` = 0.05: must be <= 9.4812e-3 s (1/20 of the contact time \
-         scale 1.8962e-1 s)",
+         scale 1.8962e-1 s, set by `contact.k_normal`, `contact.k_radial`, `contact.b_normal`, \
+         `contact.b_radial` and the bar and satellite masses)",
     );
     check_override(
         "sim.max_step",
         "0.5",
         "assets/sts49.json: `sim.max_step` = 0.5: must be <= 9.4812e-2 s (1/2 of the contact time \
-         scale 1.8962e-1 s)",
+         scale 1.8962e-1 s, set by `contact.k_normal`, `contact.k_radial`, `contact.b_normal`, \
+         `contact.b_radial` and the bar and satellite masses)",
     );
     check_override(
         "sim.output_interval",
