@@ -250,13 +250,16 @@ fn records(path: &Path) -> usize {
 }
 
 /// Every file `merge` wrote equals the unsharded run's file of the same name, byte for byte, and
-/// neither directory has a file the other lacks.
+/// neither directory has a file the other lacks. A sweep's `*.fingerprint` (what its resume checks
+/// against, written by `sweep` beside its results file, not by `merge`) is not a result and is left
+/// out.
 #[track_caller]
 fn assert_same_bytes(merged: &Path, unsharded: &Path) {
     let names = |dir: &Path| {
         let mut v: Vec<String> = std::fs::read_dir(dir)
             .expect("read output directory")
             .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .filter(|n| !n.ends_with(".fingerprint"))
             .collect();
         v.sort();
         v
