@@ -82,6 +82,52 @@ pub(crate) fn atan2_rest<const FMA: bool>(
     a_lo: f64,
     corr: f64,
 ) -> f64 {
+    let parts = atan2_parts::<FMA>(y, x, k, a_hi, a_lo, corr);
+    (parts.hi + parts.tail).copysign(y)
+}
+
+/// `atan2(|y|, x)` before its final rounding, as `hi + tail` (`|tail|` a few ulp of `hi` at most),
+/// with a bound on the error of that sum against the exact angle (of the inputs plus the first-order
+/// change `corr`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct AtanParts {
+    /// Leading part (an exact sum of table and reduction terms).
+    pub hi: f64,
+    /// The rest: the low parts, the series and `corr`.
+    pub tail: f64,
+    /// Bound on `|hi + tail - atan2(|y|, x)|` (rad) from this function's own approximations: the
+    /// series (its rounded coefficients, its Horner rounding, its truncation after u^9) and the
+    /// roundings of the low parts. Not included: the error of the inputs and of `corr`.
+    pub err: f64,
+}
+
+/// Bound on the error of the series `u^3 (-1/3 + u^2 (1/5 - ...))` as evaluated, relative to
+/// `|u^3|` (the series itself is about `|u^3|/3`): the roundings of `u^2` and `u u^2` (2^-53
+/// each on the series), of the last Horner sum and of the coefficient -1/3 (2^-53 + 2^-54), of the
+/// final product (2^-53), the series taken at the rounded `u` rather than `u + u_lo`
+/// (`u^2 |u_lo| <= 2^-53 |u^3|`), and the truncation after u^9 (`u^11/11 < 2^-59 |u^3|` for
+/// `|u| <= 2^-7`; the inner Horner roundings are smaller still). In all below `2.6 * 2^-53 |u^3|`;
+/// 2^-51 leaves a factor 1.5.
+const SERIES_REL_ERR: f64 = 1.0 / (1u64 << 51) as f64;
+
+/// Relative error bound of everything else in [`atan2_parts`]: the double-double table and pi/2
+/// (2^-106 each), the remainder of `u` and its rounded reciprocal (`2^-52 |u_lo|`, below
+/// 2^-105 |u|), the first-order treatment of `corr` (second order below `2 eps^2` of the angle
+/// for inputs with relative low parts `eps <= 2^-52`) and the summation of the tail (a few roundings
+/// of 2^-53 on terms below 2^-50 of the result): all below 2^-100. 2^-97 also leaves the absolute
+/// margin [`rounding_decided`] asks for.
+const REST_REL_ERR: f64 = 1.0 / (1u64 << 49) as f64 / (1u64 << 48) as f64;
+
+/// The body of [`atan2_rest`], stopped before the final rounding (see [`AtanParts`]).
+#[inline(always)]
+pub(crate) fn atan2_parts<const FMA: bool>(
+    y: f64,
+    x: f64,
+    k: f64,
+    a_hi: f64,
+    a_lo: f64,
+    corr: f64,
+) -> AtanParts {
     let ax = x.abs();
     let ay = y.abs();
     let swap = ay > ax;
@@ -102,7 +148,8 @@ pub(crate) fn atan2_rest<const FMA: bool>(
     let (up, upe) = two_prod_x::<FMA>(u, dh);
     let u_lo = ((((nh - up) - upe) + nl) - u * dl) * inv;
     let u2 = u * u;
-    let series = u * u2 * (-1.0 / 3.0 + u2 * (0.2 + u2 * (-1.0 / 7.0 + u2 * (1.0 / 9.0))));
+    let u3 = u * u2;
+    let series = u3 * (-1.0 / 3.0 + u2 * (0.2 + u2 * (-1.0 / 7.0 + u2 * (1.0 / 9.0))));
     let theta_lo = a_lo + (u_lo + series);
     // Octant: alpha = C + sigma theta with C in {0, pi/2, pi}.
     let neg_x = x < 0.0;
@@ -125,8 +172,27 @@ pub(crate) fn atan2_rest<const FMA: bool>(
     let (s2, e2) = two_sum(s1, sigma * u);
     // `corr` is the change of atan2(y, x) itself; alpha is atan2(|y|, x), flipped below.
     let corr_alpha = if y.is_sign_negative() { -corr } else { corr };
-    let alpha = s2 + (((e2 + e1) + (c_lo + sigma * theta_lo)) + corr_alpha);
-    alpha.copysign(y)
+    let tail = ((e2 + e1) + (c_lo + sigma * theta_lo)) + corr_alpha;
+    AtanParts {
+        hi: s2,
+        tail,
+        err: SERIES_REL_ERR * u3.abs() + REST_REL_ERR * s2.abs(),
+    }
+}
+
+/// Whether rounding `hi + lo` to the nearest double gives the correct rounding of every real within
+/// `err` of `hi + lo`, where `hi = fl(hi + lo)` (so `|lo|` is at most half an ulp of `hi`) and
+/// `err` exceeds the true error bound by at least `2^-52 (|lo| + err)` (the callers' bounds carry a
+/// relative margin of 1% and an absolute one of `2^-98 |hi|`, far more).
+///
+/// Proof: `w+ = fl(lo + err)` is at least `lo + err - 2^-53 |lo + err|`, so at least `lo` plus the
+/// true bound; likewise `w- = fl(lo - err)` is at most `lo` minus it. If `fl(hi + w+) = hi` and
+/// `fl(hi + w-) = hi`, every real v within the true bound of `hi + lo` lies between `hi + w-` and
+/// `hi + w+`, and rounding to nearest is monotone, so `fl(v) = hi` (a tie at `hi + w+` that
+/// rounds to `hi` rounds to `hi` for v as well).
+#[inline(always)]
+pub(crate) fn rounding_decided(hi: f64, lo: f64, err: f64) -> bool {
+    (hi + (lo + err) == hi) & (hi + (lo - err) == hi)
 }
 
 #[cfg(test)]
@@ -243,6 +309,51 @@ mod tests {
                 "atan2 index at ({y:e}, {x:e})"
             );
             assert_eq!(kf, k as f64, "index as f64 at ({y:e}, {x:e})");
+        }
+    }
+
+    /// The rounding test on pairs `hi = fl(hi + lo)` built next to a midpoint, next to a power of two
+    /// (where the spacing below is half the spacing above) and far from both.
+    #[test]
+    fn rounding_test_decides_only_where_no_midpoint_is_within_the_bound() {
+        let hi = 0.7_f64;
+        let half = 0.5 * ulp(hi);
+        // Far from a midpoint: decided for small bounds, not once the bound reaches it.
+        assert!(rounding_decided(hi, 0.1 * half, 1e-3 * half));
+        assert!(rounding_decided(hi, -0.1 * half, 0.8 * half));
+        assert!(!rounding_decided(hi, 0.1 * half, 0.95 * half));
+        // Just inside a midpoint: decided only if the bound stays short of it.
+        let lo = half * (1.0 - 1e-9);
+        assert!(rounding_decided(hi, lo, 1e-12 * half));
+        assert!(!rounding_decided(hi, lo, 2e-9 * half));
+        assert!(!rounding_decided(hi, -lo, 2e-9 * half));
+        // At a power of two the midpoint below is at a quarter of the ulp above.
+        let p = 0.5_f64;
+        let q = 0.25 * ulp(p);
+        assert!(rounding_decided(p, -0.5 * q, 0.25 * q));
+        assert!(!rounding_decided(p, -0.5 * q, 0.6 * q));
+        assert!(rounding_decided(p, 0.5 * q, 0.6 * q));
+        // A zero bound always decides (hi is the rounding of hi + lo).
+        assert!(rounding_decided(hi, lo, 0.0));
+    }
+
+    /// The parts of the `atan2` add up to the rounded angle, and the bound is below 3e-4 of an ulp
+    /// (the worst case: angles just under 1/128, the series against the angle largest) wherever the reduction is in range.
+    #[test]
+    fn atan2_parts_sum_to_the_angle_with_a_small_bound() {
+        let mut rng = Rng(5);
+        for _ in 0..100_000 {
+            let (x, y) = (rng.next() + 1e-3, rng.next() + 1e-3);
+            let kf = atan2_index_f64(y, x);
+            let k = table_slot(kf);
+            let parts = atan2_parts::<false>(y, x, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], 0.0);
+            let angle = atan2_acc::<false>(y, x);
+            assert_eq!(parts.hi + parts.tail, angle, "atan2({y}, {x})");
+            assert!(
+                parts.err < 3e-4 * ulp(angle),
+                "atan2({y}, {x}): bound {}",
+                parts.err
+            );
         }
     }
 

@@ -58,9 +58,10 @@
 //!   coordinate counts as +-1 and each finite one as 0.
 
 use crate::atan::{
-    atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_rest, table_slot, ATAN_K64_HI, ATAN_K64_LO,
+    atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_parts, atan2_rest, rounding_decided,
+    table_slot, AtanParts, ATAN_K64_HI, ATAN_K64_LO,
 };
-use crate::dd::{cbrt_ge1, two_prod, two_prod_x, two_sum};
+use crate::dd::{cbrt_ge1, fast_two_sum, two_prod, two_prod_x, two_sum};
 use crate::{Ecef, Ellipsoid, Geodetic};
 use multiversion::multiversion;
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4};
@@ -297,12 +298,35 @@ pub(crate) fn meridian<const FMA: bool>(ell: &Ellipsoid, r: f64, r_lo: f64, z: f
         return near_equatorial_plane(ell, rs, rs_lo, zs);
     }
     if sc.fast_lane {
-        let (nx, nz, corr, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
-        if ok {
-            return (atan2_acc_corr::<FMA>(nz, nx, corr), h);
+        let f = fast_lane::<FMA>(ell, rs, rs_lo, zs);
+        if f.ok {
+            let (lat, decided) = fast_latitude::<FMA>(&f);
+            if decided {
+                return (lat, f.h);
+            }
         }
     }
     meridian_general(ell, rs, rs_lo, zs)
+}
+
+/// The latitude of a certified fast lane, and whether its rounding is decided: the `atan2` of the
+/// normal stopped before its final rounding, then [`rounding_decided`] with the lane's bound plus
+/// the `atan2`'s own. Where it is not decided (the exact latitude may lie within that bound of a
+/// midpoint between two doubles) the caller takes the general path.
+#[inline(always)]
+pub(crate) fn fast_latitude<const FMA: bool>(f: &FastLane) -> (f64, bool) {
+    let kf = atan2_index_f64(f.nz, f.nx);
+    let k = table_slot(kf);
+    let parts = atan2_parts::<FMA>(f.nz, f.nx, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], f.corr);
+    fast_latitude_rounded(&parts, f.err)
+}
+
+/// The rounded latitude from its unrounded parts (positive: `nz > 0`), and whether the rounding is
+/// decided given the lane's bound `err_lane`.
+#[inline(always)]
+pub(crate) fn fast_latitude_rounded(parts: &AtanParts, err_lane: f64) -> (f64, bool) {
+    let (hi, lo) = fast_two_sum(parts.hi, parts.tail);
+    (hi, rounding_decided(hi, lo, err_lane + parts.err))
 }
 
 /// The certified general path for a meridian point in scaled units (`rs, zs > 0`, not far).
@@ -416,12 +440,12 @@ const NEWTON_TOL: f64 = 1e-18;
 /// the height, and whether the certificate holds; where it does not (deep inside the Earth, the
 /// core, near the focal disk), the caller takes the general path. Branch-free.
 #[inline(always)]
-fn fast_lane<const FMA: bool>(
+pub(crate) fn fast_lane<const FMA: bool>(
     ell: &Ellipsoid,
     rs: f64,
     rs_lo: f64,
     zs: f64,
-) -> (f64, f64, f64, f64, bool) {
+) -> FastLane {
     let sc = &ell.s;
     // Bowring's start: tan(beta0) = z/(k r), as a unit pair.
     let u0 = sc.k * rs;
@@ -433,10 +457,32 @@ fn fast_lane<const FMA: bool>(
     let v1 = sc.k * num;
     let inv1 = 1.0 / (den * den + v1 * v1).sqrt();
     let (c, s) = (den * inv1, v1 * inv1);
-    let (pair, cert) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
+    let (pair, cert, ad) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
     let (nx, nz, corr, h) = finish_dd::<FMA>(ell, rs, rs_lo, zs, pair);
     let ok = cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (pair.dn.abs() < 1e-9) & h.is_finite();
-    (nx, nz, corr, h, ok)
+    let err = root_error_bound(ad, sc.a * sc.inv_b);
+    FastLane {
+        nx,
+        nz,
+        corr,
+        h,
+        err,
+        ok,
+    }
+}
+
+/// What [`fast_lane`] returns: the normal `(nx, nz)` of the foot and the first-order change of its
+/// angle `corr` (the latitude is `atan2(nz, nx) + corr`), the height, a bound `err` (rad) on the
+/// error of that latitude from the root and the turn (the `atan2`'s own error and its final
+/// rounding come on top), and whether the certificate holds.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FastLane {
+    pub nx: f64,
+    pub nz: f64,
+    pub corr: f64,
+    pub h: f64,
+    pub err: f64,
+    pub ok: bool,
 }
 
 /// [`polish`] with an a-posteriori certificate instead of the fallback. With `d` the Newton step
@@ -455,7 +501,7 @@ fn polish_cert<const FMA: bool>(
     z: f64,
     c: f64,
     s: f64,
-) -> (Pair, bool) {
+) -> (Pair, bool, f64) {
     let sc = &ell.s;
     let (p1, e1) = two_prod_x::<FMA>(rh, s);
     let e1 = e1 + rl * s;
@@ -484,7 +530,35 @@ fn polish_cert<const FMA: bool>(
         & (2.0 * (gpp.abs() + 2.0 * ad * m) * (d * d) <= NEWTON_TOL * agp)
         & (pair.c > 0.0)
         & (pair.s > 0.0);
-    (pair, cert)
+    let cert = cert & (m <= MAX_M_OVER_GP * agp);
+    (pair, cert, ad)
+}
+
+/// The certificate of [`polish_cert`] also asks `M <= 4 |g'|` (every point of the benchmark sets and
+/// every public vector outside the core meets it), which bounds the constants of
+/// [`root_error_bound`].
+const MAX_M_OVER_GP: f64 = 4.0;
+
+/// Bound (rad) on the latitude of the pair turned by [`newton_turn`] against the exact one, for a
+/// step `d` (`ad = |d|`) that passed the certificate of [`polish_cert`]; `a_over_b` is `a/b`, the
+/// largest `d(lat)/d(beta) = a b/|N|^2`.
+///
+/// With `e = beta0 - beta*`, Taylor's theorem gives `e = d + (g''/(2g')) e^2 - g'''(xi) e^3/(6g')`.
+/// Write `A = |g''|/(2|g'|)` and `B = M/(6|g'|)` (`|g''|, |g'''| <= M`, so `A <= 2`, `B <= 2/3` under
+/// `M <= 4|g'|`). The certificate puts `|e| <= 2|d|`, so `|e - d| <= 4A d^2 + 8B|d|^3`, and the
+/// second-order step `delta = d + (g''/(2g')) d^2` leaves
+/// `|e - delta| <= A |e^2 - d^2| + B|e|^3 <= (12A^2 + 8B + 24AB|d|) |d|^3 <= 53.4 |d|^3`
+/// (`|d| <= 1e-6`). The pair is turned by `atan(delta)`, not `delta`: `|delta|^3/3 < 0.34 |d|^3`
+/// more. The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and `d = g/g'` with two more
+/// roundings (relative `2^-50 M/|g'| <= 2^-48` on d), the products `s delta`, `c delta`
+/// (`2^-52.5 |delta|`), and the double-double residual `g` (below `2^-103 M`, so `2^-101` on d):
+/// `5 * 2^-48 |d| + 2^-100` covers these. The factor 1.01 absorbs the rounding of the bound.
+#[inline(always)]
+fn root_error_bound(ad: f64, a_over_b: f64) -> f64 {
+    const TWO_M48: f64 = 1.0 / (1u64 << 48) as f64;
+    const TWO_M100: f64 = TWO_M48 * TWO_M48 / (1u64 << 4) as f64;
+    let scale = 1.01 * a_over_b;
+    (ad * (54.0 * (ad * ad) + 5.0 * TWO_M48) + TWO_M100) * scale
 }
 
 /// Latitude and height from the reduced-latitude pair of the foot (general path).
@@ -844,7 +918,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
     out: &mut [Geodetic],
 ) {
     let (mut nxs, mut nzs, mut hs) = ([0.0; CHUNK], [0.0; CHUNK], [0.0; CHUNK]);
-    let mut corrs = [0.0; CHUNK];
+    let (mut corrs, mut errs) = ([0.0; CHUNK], [0.0; CHUNK]);
     let mut ok = [false; CHUNK];
     let (mut klat, mut klon) = ([0.0; CHUNK], [0.0; CHUNK]);
     let (mut tlat_hi, mut tlat_lo) = ([0.0; CHUNK], [0.0; CHUNK]);
@@ -854,6 +928,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
             nxs: &mut nxs,
             nzs: &mut nzs,
             corrs: &mut corrs,
+            errs: &mut errs,
             hs: &mut hs,
             ok: &mut ok,
             klat: &mut klat,
@@ -875,6 +950,7 @@ struct Scratch<'a> {
     nxs: &'a mut [f64; CHUNK],
     nzs: &'a mut [f64; CHUNK],
     corrs: &'a mut [f64; CHUNK],
+    errs: &'a mut [f64; CHUNK],
     hs: &'a mut [f64; CHUNK],
     ok: &'a mut [bool; CHUNK],
     klat: &'a mut [f64; CHUNK],
@@ -899,6 +975,7 @@ fn staged_chunk<const FMA: bool>(
         nxs,
         nzs,
         corrs,
+        errs,
         hs,
         ok,
         klat,
@@ -927,14 +1004,14 @@ fn staged_chunk<const FMA: bool>(
             & fast
             & fused_ok(p.x, p.y);
         let r_lo = planar_radius_lo_unchecked_x::<FMA>(p.x, p.y, r);
-        let (nx, nz, corr, h, cert) =
-            fast_lane::<FMA>(ell, r * sc.inv_unit, r_lo * sc.inv_unit, z * sc.inv_unit);
-        nxs[i] = nx;
-        nzs[i] = nz;
-        corrs[i] = corr;
-        hs[i] = h;
-        ok[i] = good & cert;
-        klat[i] = atan2_index_f64(nz, nx);
+        let f = fast_lane::<FMA>(ell, r * sc.inv_unit, r_lo * sc.inv_unit, z * sc.inv_unit);
+        nxs[i] = f.nx;
+        nzs[i] = f.nz;
+        corrs[i] = f.corr;
+        hs[i] = f.h;
+        errs[i] = f.err;
+        ok[i] = good & f.ok;
+        klat[i] = atan2_index_f64(f.nz, f.nx);
         klon[i] = atan2_index_f64(p.y, p.x);
     }
     // Stage 3: latitude and longitude with the inlined atan2, its table gathered in a loop of its
@@ -950,7 +1027,9 @@ fn staged_chunk<const FMA: bool>(
     for i in 0..n {
         let p = pin[i];
         let (kt, kn) = (klat[i], klon[i]);
-        let lat_abs = atan2_rest::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i], corrs[i]);
+        let parts = atan2_parts::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i], corrs[i]);
+        let (lat_abs, decided) = fast_latitude_rounded(&parts, errs[i]);
+        ok[i] &= decided;
         nxs[i] = if p.z < 0.0 { -lat_abs } else { lat_abs };
         nzs[i] = atan2_rest::<FMA>(p.y, p.x, kn, tlon_hi[i], tlon_lo[i], 0.0);
     }

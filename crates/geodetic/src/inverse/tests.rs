@@ -126,7 +126,8 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             // r and z from 1 m to 1e8 m, log-spaced, so the core and the focal disk are in.
             let r = 10f64.powf(f64::from(i) * 0.2);
             let z = 10f64.powf(f64::from(j) * 0.2);
-            let (nx, nz, corr, h, ok) = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+            let f = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+            let (h, ok) = (f.h, f.ok);
             let near_earth = (r.hypot(z) - 6.37e6).abs() < 1e5;
             assert!(
                 ok || !near_earth,
@@ -137,7 +138,10 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
             }
             certified += 1;
             let (lat_g, h_g) = meridian_general(&ell, r * u, 0.0, z * u);
-            let lat = atan2_acc_corr::<false>(nz, nx, corr);
+            let lat = atan2_acc_corr::<false>(f.nz, f.nx, f.corr);
+            // Where the rounding test decides, the latitude is that of the lane's atan2.
+            let (lat_decided, decided) = fast_latitude::<false>(&f);
+            assert!(!decided || lat_decided == lat, "({r}, {z})");
             assert!(
                 (lat - lat_g).abs() <= TOL_LAT_PATHS,
                 "({r}, {z}): {lat} vs {lat_g}"
@@ -151,4 +155,119 @@ fn fast_lane_agrees_with_the_general_path_wherever_it_certifies() {
         }
     }
     assert!(certified > 500, "only {certified} of 1681 certified");
+}
+
+/// A point whose fast-lane latitude lies, before its rounding, within the lane's error bound of a
+/// midpoint between two doubles must leave the fast lane; everywhere else the lane decides.
+///
+/// The points sit on the WGS84 surface at the latitude whose normal has `tan(lat) = 0.99/128`,
+/// the end of the `atan2`'s first table interval, where its series is largest against the angle,
+/// so the bound is largest too (about 2e-22 rad, 2.4e-4 of an ulp); their coordinates are stepped
+/// ulp by ulp, which moves the unrounded latitude through all positions between two doubles. The test asserts that the search found a
+/// point within the bound of a midpoint, so it cannot pass vacuously.
+#[test]
+fn fast_lane_falls_back_next_to_a_rounding_midpoint() {
+    let ell = Ellipsoid::WGS84;
+    let u = ell.s.inv_unit;
+    let lat0 = (0.99_f64 / 128.0).atan();
+    let n = ell.a / (1.0 - ell.e2 * lat0.sin().powi(2)).sqrt();
+    let (r0, z0) = (n * lat0.cos(), n * (1.0 - ell.e2) * lat0.sin());
+    let step = |v: f64, k: i64| f64::from_bits((v.to_bits() as i64 + k) as u64);
+    let (mut best, mut best_margin, mut decided_count, mut count) = ((0.0, 0.0), f64::MAX, 0, 0);
+    for i in 0..200 {
+        for j in 0..500 {
+            let (r, z) = (step(r0, i * 7), step(z0, j * 3));
+            let f = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+            assert!(f.ok, "({r}, {z}) on the surface not certified");
+            let kf = atan2_index_f64(f.nz, f.nx);
+            let k = table_slot(kf);
+            let parts =
+                atan2_parts::<false>(f.nz, f.nx, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], f.corr);
+            let (hi, lo) = fast_two_sum(parts.hi, parts.tail);
+            let half_ulp = 0.5 * (f64::from_bits(hi.to_bits() + 1) - hi);
+            // Distance to the nearer midpoint, in units of the bound.
+            let margin = (half_ulp - lo.abs()) / (f.err + parts.err);
+            let (_, decided) = fast_latitude::<false>(&f);
+            count += 1;
+            decided_count += usize::from(decided);
+            if margin > 1.5 {
+                assert!(decided, "({r}, {z}): margin {margin} but not decided");
+            }
+            if margin < best_margin {
+                best_margin = margin;
+                best = (r, z);
+            }
+        }
+    }
+    assert!(
+        best_margin < 1.0,
+        "no point within the bound of a midpoint (best margin {best_margin})"
+    );
+    let (r, z) = best;
+    let f = fast_lane::<false>(&ell, r * u, 0.0, z * u);
+    assert!(
+        !fast_latitude::<false>(&f).1,
+        "({r}, {z}) decided next to a midpoint"
+    );
+    // The public call then returns the general path's answer.
+    let g = crate::to_geodetic(&ell, crate::Ecef { x: r, y: 0.0, z });
+    let (lat_general, h_general) = meridian_general(&ell, r * u, 0.0, z * u);
+    assert_eq!((g.lat, g.h), (lat_general, h_general), "({r}, {z})");
+    println!(
+        "fast lane: {decided_count} of {count} decided next to the table midpoint (best margin {best_margin:.3})"
+    );
+    // The bound is far below an ulp, so undecided points are rare even here.
+    assert!(
+        count - decided_count < count / 500,
+        "{} undecided",
+        count - decided_count
+    );
+}
+
+/// The criterion bench's point sets (`benches/common/mod.rs`, same seeds and generator): how many
+/// points leave the fast lane (certificate or rounding test), so that the fast lane's share of
+/// the timings is known. All of them are certified, and the rounding test sends at most one in
+/// 10,000 to the general path.
+#[test]
+fn fast_lane_decides_on_the_benchmark_sets() {
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+    let ell = Ellipsoid::WGS84;
+    let u = ell.s.inv_unit;
+    /// A seed and the height of a uniform variate in [0, 1).
+    type HeightSet = (u64, fn(f64) -> f64);
+    let heights: [HeightSet; 2] = [(1, |v| -10e3 + v * 110e3), (2, |v| 10f64.powf(8.0 * v))];
+    for (seed, height) in heights {
+        let mut rng = Rng(seed);
+        let (mut uncertified, mut undecided) = (0, 0);
+        let n = 100_000;
+        for _ in 0..n {
+            let lat = (2.0 * rng.next() - 1.0).asin();
+            let lon = std::f64::consts::PI * (2.0 * rng.next() - 1.0);
+            let h = height(rng.next());
+            let p = crate::to_ecef(&ell, crate::Geodetic { lat, lon, h });
+            let r = planar_radius(p.x, p.y);
+            let r_lo = planar_radius_lo(p.x, p.y, r);
+            let f = fast_lane::<false>(&ell, r * u, r_lo * u, p.z.abs() * u);
+            if !f.ok {
+                uncertified += 1;
+            } else if !fast_latitude::<false>(&f).1 {
+                undecided += 1;
+            }
+        }
+        println!("seed {seed}: {uncertified} uncertified, {undecided} undecided of {n}");
+        assert_eq!(uncertified, 0, "seed {seed}");
+        assert!(
+            undecided <= n / 10_000,
+            "seed {seed}: {undecided} undecided"
+        );
+    }
 }
