@@ -168,8 +168,10 @@ pub(crate) fn atan2_parts<const FMA: bool>(
         0.0
     };
     let sigma = if swap == neg_x { 1.0 } else { -1.0 };
-    let (s1, e1) = two_sum(c_hi, sigma * a_hi);
-    let (s2, e2) = two_sum(s1, sigma * u);
+    // Both sums are exact in Dekker's short form: |C| >= pi/2 >= |atan(c)| or C = 0, and
+    // |C + sigma atan(c)| >= atan(1/64) > |u| or it is 0 (k = 0, C = 0).
+    let (s1, e1) = fast_two_sum(c_hi, sigma * a_hi);
+    let (s2, e2) = fast_two_sum(s1, sigma * u);
     // `corr` is the change of atan2(y, x) itself; alpha is atan2(|y|, x), flipped below.
     let corr_alpha = if y.is_sign_negative() { -corr } else { corr };
     let tail = ((e2 + e1) + (c_lo + sigma * theta_lo)) + corr_alpha;

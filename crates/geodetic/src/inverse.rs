@@ -249,10 +249,17 @@ fn planar_radius_lo_unchecked(x: f64, y: f64, r: f64) -> f64 {
 fn planar_radius_lo_unchecked_x<const FMA: bool>(x: f64, y: f64, r: f64) -> f64 {
     let (px, ex) = two_prod_x::<FMA>(x, x);
     let (py, ey) = two_prod_x::<FMA>(y, y);
-    let (rr, rre) = two_prod_x::<FMA>(r, r);
     let (s1, e1) = two_sum(px, py);
-    let (s2, e2) = two_sum(s1, -rr);
-    (s2 + (e1 + e2 + ex + ey - rre)) / (2.0 * r)
+    // r = sqrt(s1) rounded (as `planar_radius` and the batch form it), so s1 - r^2 is a double
+    // (Boldo and Daumas 2005) and both forms compute it exactly: the fused one in one rounding, Dekker's
+    // as (s1 - rr) - rre, where s1 - rr is exact (Sterbenz: rr is within an ulp of s1).
+    let res = if FMA {
+        (-r).mul_add(r, s1)
+    } else {
+        let (rr, rre) = two_prod(r, r);
+        (s1 - rr) - rre
+    };
+    (res + (e1 + ex + ey)) / (2.0 * r)
 }
 
 /// The documented limit for infinite inputs (no NaN among them).
