@@ -4,9 +4,9 @@
 //! With `t = min(|x|, |y|)/max(|x|, |y|)` and `c = k/64` the nearest table point, `atan(t) =
 //! atan(c) + atan(u)` with `u = (t - c)/(1 + t c)`, `|u| <= 1/128`. The numerator and denominator of
 //! `u` are formed error-free (Dekker products, Sterbenz subtraction), `u` as a double-double, the
-//! series to `u^9` (truncation below 2^-66 relative), and `atan(c)` and the octant's multiple of
-//! pi/2 are double-doubles, so the only sizeable error is the final rounding: 0.5 ulp plus about
-//! 2^-100 relative.
+//! series to `u^9`, and `atan(c)` and the octant's multiple of pi/2 are double-doubles. Before the
+//! final rounding the angle is within `2^-51 |u|^3 + 2^-97 |angle|` of the exact one (below 2^-65
+//! relative; [`AtanParts`] carries the bound, which the fast lane's rounding test uses).
 
 use crate::atan_table::{ATAN_K64, FRAC_PI_2_DD, PI_DD};
 use crate::dd::{fast_two_sum, two_prod_x, two_sum};

@@ -17,10 +17,13 @@
 //!    double-double Newton step of 3. The step `d` itself certifies the result a posteriori:
 //!    with `M = r + k z + 4 a e^2` bounding |g''| and |g'''|, `4 |d| M <= |g'|` puts the root within
 //!    `2|d|` and Newton's remainder below `2 (|g''| + 2 |d| M) d^2 / |g'|`, which must be under
-//!    1e-18 rad (and `|d| <= 1e-6`, the foot strictly in the first quadrant). Anything else (deep
-//!    inside, the core, near the focal disk, tiny coordinates) takes the general path 1-3. The
-//!    latitude and longitude then use the inlined table-driven `atan2` of `crate::atan` (correctly
-//!    rounded but for 2^-100 relative; libm's is occasionally 0.5001 ulp off). On x86-64 CPUs with
+//!    1e-18 rad (and `|d| <= 1e-6`, `M <= 4 |g'|`, the foot strictly in the first quadrant). The
+//!    latitude and longitude then use the inlined table-driven `atan2` of `crate::atan` (within
+//!    `2^-51 |u|^3 + 2^-97 |angle|` of the exact angle before its final rounding; libm's is
+//!    occasionally 0.5001 ulp off), and the latitude is kept only where the lane's error bound
+//!    (`root_error_bound`) plus the `atan2`'s decides its rounding (`fast_latitude`). Anything
+//!    else (deep inside, the core, near the focal disk, tiny coordinates, a latitude within the
+//!    bound of a midpoint) takes the general path 1-3. On x86-64 CPUs with
 //!    AVX2 and FMA a clone compiled for them is dispatched at run time; the fused multiply-add
 //!    appears only in error-free products, where it gives exactly Dekker's two doubles, so the
 //!    results are the same bits on every machine (tested by forcing both ways).
@@ -181,7 +184,7 @@ fn to_geodetic_impl<const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     Geodetic { lat, lon, h }
 }
 
-/// `atan2(y, x)`: the inlined [`atan2_acc`] (correctly rounded but for 2^-100 relative) where the
+/// `atan2(y, x)`: the inlined [`atan2_acc`] (within 2^-65 relative before its rounding) where the
 /// batch kernel uses it too, libm's elsewhere (both zero, tiny or huge), so batch = scalar.
 #[inline(always)]
 fn longitude<const FMA: bool>(x: f64, y: f64) -> f64 {
@@ -251,8 +254,9 @@ fn planar_radius_lo_unchecked_x<const FMA: bool>(x: f64, y: f64, r: f64) -> f64 
     let (py, ey) = two_prod_x::<FMA>(y, y);
     let (s1, e1) = two_sum(px, py);
     // r = sqrt(s1) rounded (as `planar_radius` and the batch form it), so s1 - r^2 is a double
-    // (Boldo and Daumas 2005) and both forms compute it exactly: the fused one in one rounding, Dekker's
-    // as (s1 - rr) - rre, where s1 - rr is exact (Sterbenz: rr is within an ulp of s1).
+    // (the remainder of a correctly rounded square root is representable) and both forms compute it
+    // exactly: the fused one in one rounding, Dekker's as (s1 - rr) - rre, where s1 - rr is exact
+    // (Sterbenz: rr is within an ulp of s1).
     let res = if FMA {
         (-r).mul_add(r, s1)
     } else {
@@ -492,7 +496,8 @@ pub(crate) struct FastLane {
     pub ok: bool,
 }
 
-/// [`polish`] with an a-posteriori certificate instead of the fallback. With `d` the Newton step
+/// [`polish`] with an a-posteriori certificate instead of the fallback; returns the turned pair,
+/// whether the certificate holds, and `|d|` (for [`root_error_bound`]). With `d` the Newton step
 /// from beta0, `M = r + k z + 4 a e^2` bounds |g''| and |g'''| everywhere; if `4 |d| M <= |g'|`,
 /// then |g'| >= |g'(beta0)|/2 on `[beta0 - 2|d|, beta0 + 2|d|]`, the root lies there, and the
 /// first-order step leaves at most `2 (|g''(beta0)| + 2 |d| M) d^2 / |g'(beta0)|` (Newton's
@@ -570,9 +575,9 @@ fn root_error_bound(ad: f64, a_over_b: f64) -> f64 {
 
 /// Latitude and height from the reduced-latitude pair of the foot (general path).
 ///
-/// Latitude is `atan2(a s, b c)` on the double-double normal of [`finish_dd`], so it is the
-/// correct rounding of the exact latitude but for about 2^-100 relative: no division by cos, no
-/// arcsin. Where a component of the normal is below 1e-200 (the error-free products of the inlined
+/// Latitude is `atan2(a s, b c)` on the double-double normal of [`finish_dd`], within about 2^-65
+/// relative of the exact latitude before its single rounding: no division by cos, no arcsin.
+/// Where a component of the normal is below 1e-200 (the error-free products of the inlined
 /// `atan2` would underflow) libm's `atan2` of the rounded normal is used instead.
 #[inline]
 fn finish(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64, pair: Pair) -> (f64, f64) {
