@@ -468,10 +468,32 @@ pub(crate) fn fast_lane<const FMA: bool>(
     let v1 = sc.k * num;
     let inv1 = 1.0 / (den * den + v1 * v1).sqrt();
     let (c, s) = (den * inv1, v1 * inv1);
-    let (pair, cert, ad) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
-    let (nx, nz, corr, h) = finish_dd::<FMA>(ell, rs, rs_lo, zs, pair);
-    let ok = cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (pair.dn.abs() < 1e-9) & h.is_finite();
-    let err = root_error_bound(ad, sc.a * sc.inv_b);
+    let step = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
+    // The normal and the height at beta0 do not wait for the Newton step: they are corrected for
+    // it afterwards, to second order (both are smooth in beta, and the step is at most 1e-6).
+    let pair0 = Pair {
+        c,
+        c_lo: 0.0,
+        s,
+        s_lo: 0.0,
+        dn: step.dn,
+    };
+    let f0 = finish_dd_parts::<FMA>(ell, rs, rs_lo, zs, pair0);
+    let delta = step.delta;
+    // dlat/dbeta = a b nu^2/|N|^2 and d2lat/dbeta2 = -2 (dlat/dbeta) (a^2 - b^2) s c/|N|^2 for the
+    // pair (c, s) of norm nu; beta* = beta0 - delta.
+    let inv_n2 = f0.inv_n * f0.inv_n;
+    let dlat = sc.ab * (1.0 + step.dn) * inv_n2;
+    let d2lat = -2.0 * dlat * sc.c2 * (s * c) * inv_n2;
+    let corr = f0.corr + (0.5 * d2lat * (delta * delta) - dlat * delta);
+    // The height is the distance to the tangent at the foot, H(beta), stationary at the root with
+    // H'' = -(dlat/dbeta) (|F'| + (dlat/dbeta) h), |F'| = |N|/nu: H* = H(beta0) - H'' delta^2/2.
+    let h_corr = 0.5 * dlat * (f0.n * (1.0 - 0.5 * step.dn) + dlat * f0.q) * (delta * delta);
+    let h = (f0.q + (f0.q_lo + h_corr)) * sc.unit;
+    let (nx, nz) = (f0.nx, f0.nz);
+    let ok = step.cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (step.dn.abs() < 1e-9) & h.is_finite();
+    // The step's own bound, and the rounding of `corr` into the atan2's tail (2^-52 |corr|).
+    let err = root_error_bound(step.ad, sc.a * sc.inv_b) + TWO_M52 * corr.abs();
     FastLane {
         nx,
         nz,
@@ -481,6 +503,9 @@ pub(crate) fn fast_lane<const FMA: bool>(
         ok,
     }
 }
+
+/// 2^-52.
+const TWO_M52: f64 = 1.0 / (1u64 << 52) as f64;
 
 /// What [`fast_lane`] returns: the normal `(nx, nz)` of the foot and the first-order change of its
 /// angle `corr` (the latitude is `atan2(nz, nx) + corr`), the height, a bound `err` (rad) on the
@@ -496,8 +521,8 @@ pub(crate) struct FastLane {
     pub ok: bool,
 }
 
-/// [`polish`] with an a-posteriori certificate instead of the fallback; returns the turned pair,
-/// whether the certificate holds, and `|d|` (for [`root_error_bound`]). With `d` the Newton step
+/// The Newton step of [`polish`] with an a-posteriori certificate instead of the fallback (the
+/// pair is not turned: the caller corrects the normal and the height for the step). With `d` the Newton step
 /// from beta0, `M = r + k z + 4 a e^2` bounds |g''| and |g'''| everywhere; if `4 |d| M <= |g'|`,
 /// then |g'| >= |g'(beta0)|/2 on `[beta0 - 2|d|, beta0 + 2|d|]`, the root lies there, and the
 /// first-order step leaves at most `2 (|g''(beta0)| + 2 |d| M) d^2 / |g'(beta0)|` (Newton's
@@ -513,7 +538,7 @@ fn polish_cert<const FMA: bool>(
     z: f64,
     c: f64,
     s: f64,
-) -> (Pair, bool, f64) {
+) -> NewtonStep {
     let sc = &ell.s;
     let (p1, e1) = two_prod_x::<FMA>(rh, s);
     let e1 = e1 + rl * s;
@@ -533,17 +558,33 @@ fn polish_cert<const FMA: bool>(
     let inv_gp = 1.0 / gp;
     let d = g * inv_gp;
     let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
-    let pair = newton_turn(c, s, dn, d, inv_gp, gpp);
+    // The root lies at beta0 - delta + O(d^3) (see `newton_turn`).
+    let delta = d + (0.5 * gpp) * (d * d) * inv_gp;
     let m = rh + kz + 4.0 * sc.ae2;
     let ad = d.abs();
     let agp = gp.abs();
     let cert = (ad <= 1e-6)
         & (4.0 * ad * m <= agp)
         & (2.0 * (gpp.abs() + 2.0 * ad * m) * (d * d) <= NEWTON_TOL * agp)
-        & (pair.c > 0.0)
-        & (pair.s > 0.0);
-    let cert = cert & (m <= MAX_M_OVER_GP * agp);
-    (pair, cert, ad)
+        & (c + s * delta > 0.0)
+        & (s - c * delta > 0.0)
+        & (m <= MAX_M_OVER_GP * agp);
+    NewtonStep {
+        delta,
+        dn,
+        ad,
+        cert,
+    }
+}
+
+/// The certified Newton step of [`polish_cert`]: the root is at `beta0 - delta`, `dn` is the norm
+/// defect `c^2 + s^2 - 1` of the pair at beta0, `ad = |d|` the first-order step.
+#[derive(Debug, Clone, Copy)]
+struct NewtonStep {
+    delta: f64,
+    dn: f64,
+    ad: f64,
+    cert: bool,
 }
 
 /// The certificate of [`polish_cert`] also asks `M <= 4 |g'|` (every point of the benchmark sets and
@@ -560,17 +601,19 @@ const MAX_M_OVER_GP: f64 = 4.0;
 /// `M <= 4|g'|`). The certificate puts `|e| <= 2|d|`, so `|e - d| <= 4A d^2 + 8B|d|^3`, and the
 /// second-order step `delta = d + (g''/(2g')) d^2` leaves
 /// `|e - delta| <= A |e^2 - d^2| + B|e|^3 <= (12A^2 + 8B + 24AB|d|) |d|^3 <= 53.4 |d|^3`
-/// (`|d| <= 1e-6`). The pair is turned by `atan(delta)`, not `delta`: `|delta|^3/3 < 0.34 |d|^3`
-/// more. The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and `d = g/g'` with two more
-/// roundings (relative `2^-50 M/|g'| <= 2^-48` on d), the products `s delta`, `c delta`
-/// (`2^-52.5 |delta|`), and the double-double residual `g` (below `2^-103 M`, so `2^-101` on d):
-/// `5 * 2^-48 |d| + 2^-100` covers these. The factor 1.01 absorbs the rounding of the bound.
+/// (`|d| <= 1e-6`). The latitude is then moved by the second-order Taylor step in beta
+/// (`|d3lat/dbeta3| delta^3/6 < 0.34 |d|^3` for the ellipsoids the fast lane takes, more than
+/// covered by the 0.6 left to 54). The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and
+/// `d = g/g'` with two more roundings (relative `2^-50 M/|g'| <= 2^-48` on d), the product
+/// `(dlat/dbeta) delta` and its factors (`2^-51 |delta|`), and the double-double residual `g`
+/// (below `2^-103 M`, so `2^-101` on d): `6 * 2^-48 |d| + 2^-100` covers these. The factor 1.01
+/// absorbs the rounding of the bound.
 #[inline(always)]
 fn root_error_bound(ad: f64, a_over_b: f64) -> f64 {
     const TWO_M48: f64 = 1.0 / (1u64 << 48) as f64;
     const TWO_M100: f64 = TWO_M48 * TWO_M48 / (1u64 << 4) as f64;
     let scale = 1.01 * a_over_b;
-    (ad * (54.0 * (ad * ad) + 5.0 * TWO_M48) + TWO_M100) * scale
+    (ad * (54.0 * (ad * ad) + 6.0 * TWO_M48) + TWO_M100) * scale
 }
 
 /// Latitude and height from the reduced-latitude pair of the foot (general path).
@@ -605,6 +648,32 @@ fn finish_dd<const FMA: bool>(
     zs: f64,
     pair: Pair,
 ) -> (f64, f64, f64, f64) {
+    let f = finish_dd_parts::<FMA>(ell, rs, rs_lo, zs, pair);
+    (f.nx, f.nz, f.corr, (f.q + f.q_lo) * ell.s.unit)
+}
+
+/// The pieces of [`finish_dd`]: the rounded normal, `corr`, the height in scaled units before its
+/// rounding (`q + q_lo`), and `|N|`, `1/|N|` (rounded).
+#[derive(Debug, Clone, Copy)]
+struct Finish {
+    nx: f64,
+    nz: f64,
+    corr: f64,
+    q: f64,
+    q_lo: f64,
+    n: f64,
+    inv_n: f64,
+}
+
+/// The body of [`finish_dd`].
+#[inline(always)]
+fn finish_dd_parts<const FMA: bool>(
+    ell: &Ellipsoid,
+    rs: f64,
+    rs_lo: f64,
+    zs: f64,
+    pair: Pair,
+) -> Finish {
     let sc = &ell.s;
     let Pair {
         c,
@@ -638,9 +707,16 @@ fn finish_dd<const FMA: bool>(
     let q = d_hi * inv_n;
     let (qn, qn_e) = two_prod_x::<FMA>(q, n);
     let r = ((d_hi - qn) - qn_e) + (d_lo - q * n_lo);
-    let h = (q + r * inv_n) * sc.unit;
     let corr = (nx * nz_lo - nz * nx_lo) * (inv_n * inv_n);
-    (nx, nz, corr, h)
+    Finish {
+        nx,
+        nz,
+        corr,
+        q,
+        q_lo: r * inv_n,
+        n,
+        inv_n,
+    }
 }
 
 /// Exact answer on the equatorial plane (`z = 0`, `r > 0`), `rs + rs_lo` in scaled units.
