@@ -601,9 +601,10 @@ const MAX_M_OVER_GP: f64 = 4.0;
 /// `M <= 4|g'|`). The certificate puts `|e| <= 2|d|`, so `|e - d| <= 4A d^2 + 8B|d|^3`, and the
 /// second-order step `delta = d + (g''/(2g')) d^2` leaves
 /// `|e - delta| <= A |e^2 - d^2| + B|e|^3 <= (12A^2 + 8B + 24AB|d|) |d|^3 <= 53.4 |d|^3`
-/// (`|d| <= 1e-6`). The latitude is then moved by the second-order Taylor step in beta
-/// (`|d3lat/dbeta3| delta^3/6 < 0.34 |d|^3` for the ellipsoids the fast lane takes, more than
-/// covered by the 0.6 left to 54). The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and
+/// (`|d| <= 1e-6`). The latitude is then moved by the second-order Taylor step in beta, which
+/// leaves `|lat'''| |delta|^3/6`: with `q = a/b`, `lat' = q/w`, `w = 1 + (q^2 - 1) sin^2(beta)`,
+/// differentiating twice gives `|lat'''| <= 2 q (q^2 - 1)(1/w^2 + 4 cos^2(beta)/w^2) <= 10 q (q^2 - 1)`,
+/// so `(5/3) q (q^2 - 1) |delta|^3` (0.011 |d|^3 on WGS84, 56 |d|^3 for b/a = 0.3). The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and
 /// `d = g/g'` with two more roundings (relative `2^-50 M/|g'| <= 2^-48` on d), the product
 /// `(dlat/dbeta) delta` and its factors (`2^-51 |delta|`), and the double-double residual `g`
 /// (below `2^-103 M`, so `2^-101` on d): `6 * 2^-48 |d| + 2^-100` covers these. The factor 1.01
@@ -613,7 +614,10 @@ fn root_error_bound(ad: f64, a_over_b: f64) -> f64 {
     const TWO_M48: f64 = 1.0 / (1u64 << 48) as f64;
     const TWO_M100: f64 = TWO_M48 * TWO_M48 / (1u64 << 4) as f64;
     let scale = 1.01 * a_over_b;
-    (ad * (54.0 * (ad * ad) + 6.0 * TWO_M48) + TWO_M100) * scale
+    // 53.4 for the root, (5/3) q (q^2 - 1) for the third-order term of the latitude's step (|delta|
+    // is at most 1.000001 |d|, absorbed by 54 - 53.4).
+    let k3 = 54.0 + (5.0 / 3.0) * a_over_b * (a_over_b * a_over_b - 1.0);
+    (ad * (k3 * (ad * ad) + 6.0 * TWO_M48) + TWO_M100) * scale
 }
 
 /// Latitude and height from the reduced-latitude pair of the foot (general path).
