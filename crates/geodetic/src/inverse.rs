@@ -93,7 +93,7 @@ const CORE_MAX_ITER: usize = 1100;
 /// `p` is Earth-centred, Earth-fixed, in metres: z along the rotation axis (north), x through the
 /// equator at the reference meridian. Returns geodetic latitude and longitude in radians
 /// (latitude in `[-pi/2, pi/2]`, longitude in `[-pi, pi]`) and the height along the ellipsoid normal
-/// in metres, negative inside. See the module docs for the conventions at the special points.
+/// in metres, negative inside. The crate docs (Conventions) give the answers at the special points.
 ///
 /// ```
 /// use geodetic::{to_geodetic, Ecef, Ellipsoid};
@@ -130,17 +130,6 @@ fn fma_available() -> bool {
 #[multiversion(targets("x86_64+avx2+fma"))]
 fn to_geodetic_fma(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     to_geodetic_impl::<true>(ell, p)
-}
-
-/// The fast path with Dekker's products (`false`) or fused ones (`true`): must agree bit for bit.
-#[doc(hidden)]
-#[must_use]
-pub fn to_geodetic_with_fma(ell: &Ellipsoid, p: Ecef, fma: bool) -> Geodetic {
-    if fma {
-        to_geodetic_impl::<true>(ell, p)
-    } else {
-        to_geodetic_impl::<false>(ell, p)
-    }
 }
 
 /// [`to_geodetic`] with Dekker's (`FMA = false`) or fused error-free products.
@@ -984,22 +973,6 @@ pub(crate) fn to_geodetic_staged(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geo
 #[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
 fn to_geodetic_staged_fma(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geodetic]) {
     to_geodetic_staged_with::<true>(ell, input, out);
-}
-
-/// The staged kernel forced to Dekker's (`false`) or fused (`true`) products, for the tests that
-/// check both give the same bits (any length; `out` must be as long as `input`).
-#[doc(hidden)]
-pub fn to_geodetic_batch_with_fma(
-    ell: &Ellipsoid,
-    input: &[Ecef],
-    out: &mut [Geodetic],
-    fma: bool,
-) {
-    if fma {
-        to_geodetic_staged_with::<true>(ell, input, out);
-    } else {
-        to_geodetic_staged_with::<false>(ell, input, out);
-    }
 }
 
 /// The staged kernel with Dekker's (`false`) or fused (`true`) products.

@@ -8,7 +8,7 @@ mod batch;
 mod dd;
 mod ellipsoid;
 mod forward;
-pub mod inverse;
+mod inverse;
 
 #[cfg(feature = "rayon")]
 pub use batch::{par_to_ecef_batch, par_to_geodetic_batch};

@@ -271,3 +271,63 @@ fn fast_lane_decides_on_the_benchmark_sets() {
         );
     }
 }
+
+/// The AVX2+FMA clone and the portable one must give the same bits (the fused multiply-add only
+/// forms error-free products, which are unique): forced both ways, scalar and batch, on every
+/// public vector (`tests/data/vectors_dd.json`) and on points spread from the centre to 1e9 m.
+#[test]
+fn fused_and_dekker_products_give_the_same_bits() {
+    let ell = Ellipsoid::WGS84;
+    let root: serde_json::Value =
+        serde_json::from_str(include_str!("../../tests/data/vectors_dd.json"))
+            .expect("vectors_dd.json parses");
+    let coord = |p: &serde_json::Value, key: &str| -> f64 {
+        let s = p[key].as_str().expect("coordinate as a string");
+        s.parse().expect("coordinate parses")
+    };
+    let mut pts: Vec<Ecef> = root["points"]
+        .as_array()
+        .expect("points array")
+        .iter()
+        .map(|p| Ecef {
+            x: coord(p, "x"),
+            y: coord(p, "y"),
+            z: coord(p, "z"),
+        })
+        .collect();
+    assert!(pts.len() > 3000, "{} vectors", pts.len());
+    let mut state = 0x0123_4567_89ab_cdef_u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..5000 {
+        let rad = 10f64.powf(9.0 * next());
+        pts.push(Ecef {
+            x: (2.0 * next() - 1.0) * rad,
+            y: (2.0 * next() - 1.0) * rad,
+            z: (2.0 * next() - 1.0) * rad,
+        });
+    }
+    let bits = |g: &Geodetic| (g.lat.to_bits(), g.lon.to_bits(), g.h.to_bits());
+    let mut dekker = vec![Geodetic::default(); pts.len()];
+    let mut fused = vec![Geodetic::default(); pts.len()];
+    to_geodetic_staged_with::<false>(&ell, &pts, &mut dekker);
+    to_geodetic_staged_with::<true>(&ell, &pts, &mut fused);
+    for ((p, d), f) in pts.iter().zip(&dekker).zip(&fused) {
+        let sd = to_geodetic_impl::<false>(&ell, *p);
+        let sf = to_geodetic_impl::<true>(&ell, *p);
+        let dispatched = to_geodetic(&ell, *p);
+        assert_eq!(bits(&sd), bits(&sf), "scalar, Dekker vs fused at {p:?}");
+        assert_eq!(bits(&sd), bits(d), "batch (Dekker) vs scalar at {p:?}");
+        assert_eq!(bits(&sd), bits(f), "batch (fused) vs scalar at {p:?}");
+        assert_eq!(
+            bits(&sd),
+            bits(&dispatched),
+            "dispatched vs portable at {p:?}"
+        );
+    }
+}
