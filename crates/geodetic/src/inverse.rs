@@ -64,7 +64,7 @@ use crate::atan::{
     atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_parts, atan2_rest, rounding_decided,
     table_slot, AtanParts, ATAN_K64_HI, ATAN_K64_LO,
 };
-use crate::dd::{cbrt_ge1, fast_two_sum, two_prod, two_prod_x, two_sum};
+use crate::dd::{cbrt_ge1, two_prod, two_prod_x, two_sum};
 use crate::{Ecef, Ellipsoid, Geodetic};
 use multiversion::multiversion;
 use std::f64::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4};
@@ -325,7 +325,9 @@ pub(crate) fn fast_latitude<const FMA: bool>(f: &FastLane) -> (f64, bool) {
 /// decided given the lane's bound `err_lane`.
 #[inline(always)]
 pub(crate) fn fast_latitude_rounded(parts: &AtanParts, err_lane: f64) -> (f64, bool) {
-    let (hi, lo) = fast_two_sum(parts.hi, parts.tail);
+    // Knuth's sum, not Dekker's: the tail carries the Newton step's correction, which can exceed a
+    // latitude within 1e-6 rad of the equator.
+    let (hi, lo) = two_sum(parts.hi, parts.tail);
     (hi, rounding_decided(hi, lo, err_lane + parts.err))
 }
 

@@ -183,7 +183,7 @@ fn fast_lane_falls_back_next_to_a_rounding_midpoint() {
             let k = table_slot(kf);
             let parts =
                 atan2_parts::<false>(f.nz, f.nx, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], f.corr);
-            let (hi, lo) = fast_two_sum(parts.hi, parts.tail);
+            let (hi, lo) = two_sum(parts.hi, parts.tail);
             let half_ulp = 0.5 * (f64::from_bits(hi.to_bits() + 1) - hi);
             // Distance to the nearer midpoint, in units of the bound.
             let margin = (half_ulp - lo.abs()) / (f.err + parts.err);
