@@ -253,7 +253,7 @@ fn bad_values_are_named() {
     check_override(
         "sim.integrator",
         "euler",
-        "assets/sts49.json: `sim.integrator` = \"euler\": must be one of \"adaptive\", \"rk4\"",
+        "assets/sts49.json: `sim.integrator` = \"euler\": must be one of \"adaptive\", \"rk4\", \"dopri5\", \"ros2\", \"ros34pw2\"",
     );
     check_override(
         "contact.normal_gate",

@@ -4,7 +4,7 @@
 use anyhow::Result;
 use reference_engine::kinematic::{self, Integrator, KinematicRun, KinematicSettings};
 use report::{RunSeries, SeriesMeta};
-use scenario::{Coupling, IntegratorKind, Scenario};
+use scenario::{Coupling, Scenario};
 
 use crate::run::{extra_series, trajectory_csv, EngineRun, SimOptions};
 use crate::torques::attach_torques;
@@ -17,20 +17,10 @@ pub const E_METHOD: &str =
 /// The reference engine's settings for a scenario and the command-line options.
 pub fn settings(s: &Scenario, opts: &SimOptions) -> KinematicSettings {
     let mut k = KinematicSettings::from_scenario(s);
-    match opts.integrator {
-        Some(IntegratorKind::Adaptive) => {
-            k.integrator = Integrator::Adaptive(multibody::integrator::Dopri5 {
-                rtol: s.sim.rtol,
-                atol: s.sim.atol,
-                h_max: s.sim.max_step,
-                max_steps: reference_engine::kinematic::MAX_STEPS,
-                ..Default::default()
-            })
-        }
-        Some(IntegratorKind::Rk4) => {
-            k.integrator = Integrator::Rk4(multibody::integrator::Rk4 { h: s.sim.rk4_dt })
-        }
-        None => {}
+    if let Some(kind) = opts.integrator {
+        let mut with = s.clone();
+        with.sim.integrator = kind;
+        k.integrator = Integrator::from_scenario(&with);
     }
     k.posture = opts.posture;
     k.stop_at = opts.stop_at;
@@ -59,18 +49,15 @@ fn simulate_dynamic(
     progress: &mut dyn FnMut(f64),
 ) -> Result<EngineRun> {
     use reference_engine::dynamic::{self, DynamicIntegrator, DynamicOptions};
-    let mut o = DynamicOptions::from_scenario(s);
-    match opts.integrator {
-        Some(IntegratorKind::Adaptive) => {
-            o.integrator = DynamicIntegrator::Adaptive {
-                rtol: s.sim.rtol,
-                atol: s.sim.atol,
-                max_step: s.sim.max_step,
-            }
+    let o = match opts.integrator {
+        Some(kind) => {
+            let mut with = s.clone();
+            with.sim.integrator = kind;
+            DynamicOptions::from_scenario(&with)
         }
-        Some(IntegratorKind::Rk4) => o.integrator = DynamicIntegrator::Rk4 { dt: s.sim.rk4_dt },
-        None => {}
-    }
+        None => DynamicOptions::from_scenario(s),
+    };
+    let mut o = o;
     if let Some(t) = opts.stop_at {
         o.duration = o.duration.min(t);
     }

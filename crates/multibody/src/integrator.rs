@@ -1,6 +1,7 @@
 //! Time integrators for ODEs `y' = f(t, y)` on flat `f64` state vectors: fixed-step RK4, adaptive
-//! Dormand-Prince 5(4), and the linearly implicit Rosenbrock-W method ROS2 for systems whose
-//! stiffness (joint damping) they can linearise themselves.
+//! Dormand-Prince 5(4), and the linearly implicit Rosenbrock-W methods ROS2 (fixed step, order 2)
+//! and ROS34PW2 (adaptive, order 3(2)) for systems whose stiffness (joint damping) they can
+//! linearise themselves.
 //!
 //! The integrators are generic over the state: a system implements [`OdeSystem`] (dimension,
 //! derivative and an optional projection hook) and lays its state out in one `&[f64]`. Nothing is
@@ -33,10 +34,12 @@
 mod dopri5;
 mod rk4;
 mod ros2;
+mod ros34pw2;
 
 pub use dopri5::{Dopri5, Dopri5Workspace, OutputMode};
 pub use rk4::{Rk4, Rk4Workspace};
 pub use ros2::{LinearlyImplicit, Ros2, Ros2Workspace};
+pub use ros34pw2::{Ros34Pw2, Ros34Pw2Workspace, Tableau};
 
 /// An ODE `y' = f(t, y)` on a flat state vector, optionally constrained to a manifold.
 pub trait OdeSystem {

@@ -51,7 +51,7 @@ use multibody::constraint::{
 };
 use multibody::integrator::{
     Dopri5, Dopri5Workspace, IntegrateError, OutputMode, Rk4, Rk4Workspace, Ros2, Ros2Workspace,
-    Stats,
+    Ros34Pw2, Ros34Pw2Workspace, Stats,
 };
 use multibody::ModelError;
 use nalgebra::Vector3;
@@ -82,6 +82,17 @@ pub enum DynamicIntegrator {
         /// Step, s.
         dt: f64,
     },
+    /// The adaptive linearly implicit Rosenbrock-W method ROS34PW2 (order 3, embedded order 2)
+    /// with the same implicit treatment of the joint damping as [`DynamicIntegrator::Ros2`], at
+    /// these tolerances and largest step (s).
+    Ros34Pw2 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (SI state components).
+        atol: f64,
+        /// Largest step, s.
+        max_step: f64,
+    },
 }
 
 /// Options of [`simulate`]. [`DynamicOptions::from_scenario`] takes them from `scenario.sim`.
@@ -97,19 +108,37 @@ pub struct DynamicOptions {
     pub baumgarte: Baumgarte,
     /// Projection onto the weld manifold after each accepted step.
     pub projection: Projection,
+    /// Steps the linearly implicit integrators may keep one stage-equation operator for while
+    /// the step is unchanged ([`ConstrainedSystem::implicit_reuse`]).
+    pub implicit_reuse: usize,
 }
+
+/// The default [`DynamicOptions::implicit_reuse`]: one operator for up to 4 further steps of the
+/// same size (40 ms at 10 ms steps, over which the posture, `M`, `J` and the damping's `E^-1` move
+/// little).
+pub const IMPLICIT_REUSE: usize = 4;
 
 impl DynamicOptions {
     /// The scenario's integrator, tolerances, duration and output interval; Baumgarte off,
-    /// projection on.
+    /// projection on. `adaptive` is ROS34PW2 at `sim.implicit_rtol`, `sim.implicit_atol` and
+    /// `sim.max_step`; `dopri5` is DOPRI5 at `sim.rtol`, `sim.atol`, `sim.max_step`; `ros2` steps
+    /// at `sim.max_step`.
     pub fn from_scenario(scn: &Scenario) -> Self {
         let integrator = match scn.sim.integrator {
-            IntegratorKind::Adaptive => DynamicIntegrator::Adaptive {
+            IntegratorKind::Adaptive | IntegratorKind::Ros34pw2 => DynamicIntegrator::Ros34Pw2 {
+                rtol: scn.sim.implicit_rtol,
+                atol: scn.sim.implicit_atol,
+                max_step: scn.sim.max_step,
+            },
+            IntegratorKind::Dopri5 => DynamicIntegrator::Adaptive {
                 rtol: scn.sim.rtol,
                 atol: scn.sim.atol,
                 max_step: scn.sim.max_step,
             },
             IntegratorKind::Rk4 => DynamicIntegrator::Rk4 { dt: scn.sim.rk4_dt },
+            IntegratorKind::Ros2 => DynamicIntegrator::Ros2 {
+                dt: scn.sim.max_step,
+            },
         };
         Self {
             integrator,
@@ -117,6 +146,7 @@ impl DynamicOptions {
             output_interval: scn.sim.output_interval,
             baumgarte: Baumgarte::OFF,
             projection: Projection::default(),
+            implicit_reuse: IMPLICIT_REUSE,
         }
     }
 }
@@ -190,6 +220,7 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
     let mut sys = ConstrainedSystem::new(&astro.model, init.welds.clone(), forcing)?;
     sys.set_baumgarte(opts.baumgarte)?;
     sys.projection = opts.projection;
+    sys.implicit_reuse = opts.implicit_reuse;
     let mut y = init.y.clone();
     sys.project_state(&mut y)?;
 
@@ -235,12 +266,15 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                 r => r.map(|_| ()),
             }
         }
-        DynamicIntegrator::Rk4 { .. } | DynamicIntegrator::Ros2 { .. } => {
+        DynamicIntegrator::Rk4 { .. }
+        | DynamicIntegrator::Ros2 { .. }
+        | DynamicIntegrator::Ros34Pw2 { .. } => {
             // Fixed steps: one output interval at a time, recording in between. The first
             // derivative of the next step is at the recorded state, so the recording's evaluation
             // is reused (no extra cost).
             let mut rk4_ws = Rk4Workspace::new(y.len());
             let mut ros2_ws = Ros2Workspace::new(y.len());
+            let mut ros34_ws = Ros34Pw2Workspace::new(y.len());
             rec.record(&mut sys, &astro, t_out[0], &y)?;
             let mut out = Ok(());
             for w in t_out.windows(2) {
@@ -256,6 +290,26 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                     DynamicIntegrator::Ros2 { dt } => Ros2 { h: dt }.integrate(
                         &mut sys,
                         &mut ros2_ws,
+                        w[0],
+                        &mut y,
+                        &w[1..],
+                        |_, _, _| {},
+                    ),
+                    // One output interval per call, the controller's step carried over.
+                    DynamicIntegrator::Ros34Pw2 {
+                        rtol,
+                        atol,
+                        max_step,
+                    } => Ros34Pw2 {
+                        rtol,
+                        atol,
+                        h_max: max_step,
+                        h_init: ros34_ws.next_step(),
+                        ..Ros34Pw2::default()
+                    }
+                    .integrate(
+                        &mut sys,
+                        &mut ros34_ws,
                         w[0],
                         &mut y,
                         &w[1..],
@@ -396,6 +450,11 @@ fn check_options(o: &DynamicOptions) -> Result<(), DynamicError> {
     }
     match o.integrator {
         DynamicIntegrator::Adaptive {
+            rtol,
+            atol,
+            max_step,
+        }
+        | DynamicIntegrator::Ros34Pw2 {
             rtol,
             atol,
             max_step,

@@ -34,10 +34,15 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// The scenario's choice (`sim.integrator`, tolerances, steps).
+    /// The scenario's choice (`sim.integrator`, tolerances, steps). The kinematic coupling's ODE
+    /// (bar and satellite) is not stiff: the linearly implicit choices, made for the dynamic
+    /// coupling's joint dampers, run Dormand-Prince 5(4) here.
     pub fn from_scenario(s: &Scenario) -> Self {
         match s.sim.integrator {
-            IntegratorKind::Adaptive => Integrator::Adaptive(Dopri5 {
+            IntegratorKind::Adaptive
+            | IntegratorKind::Dopri5
+            | IntegratorKind::Ros2
+            | IntegratorKind::Ros34pw2 => Integrator::Adaptive(Dopri5 {
                 rtol: s.sim.rtol,
                 atol: s.sim.atol,
                 h_max: s.sim.max_step,

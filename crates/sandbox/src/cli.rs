@@ -43,13 +43,26 @@ pub fn coupling() -> impl TypedValueParser<Value = Coupling> {
     ])
 }
 
-/// `--integrator adaptive|rk4`.
+/// `--integrator adaptive|rk4|dopri5|ros2|ros34pw2`.
 pub fn integrator() -> impl TypedValueParser<Value = IntegratorKind> {
     choice(&[
         (
             "adaptive",
-            "Adaptive Dormand-Prince 5(4) (`sim.rtol`, `sim.atol`, `sim.max_step`)",
+            "The coupling's adaptive method: Dormand-Prince 5(4) (kinematic), ROS34PW2 (dynamic) \
+             (`--rtol`, `--atol`, `--max-step`)",
         ),
-        ("rk4", "Fixed-step RK4 (`sim.rk4_dt`)"),
+        ("rk4", "Fixed-step RK4 (`--rk4-dt`)"),
+        (
+            "dopri5",
+            "Adaptive Dormand-Prince 5(4) on either coupling (`--rtol`, `--atol`, `--max-step`)",
+        ),
+        (
+            "ros2",
+            "Dynamic coupling: linearly implicit ROS2 at the fixed step `--max-step`",
+        ),
+        (
+            "ros34pw2",
+            "Dynamic coupling: adaptive Rosenbrock-W ROS34PW2 (`--rtol`, `--atol`, `--max-step`)",
+        ),
     ])
 }

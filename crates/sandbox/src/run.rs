@@ -33,6 +33,19 @@ pub struct RunArgs {
     /// Integrator (default: the scenario's `sim.integrator`).
     #[arg(long, value_parser = cli::integrator())]
     pub integrator: Option<IntegratorKind>,
+    /// Relative tolerance of the adaptive integrators (sets `sim.rtol` and `sim.implicit_rtol`).
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the adaptive integrators (sets `sim.atol` and `sim.implicit_atol`).
+    #[arg(long)]
+    pub atol: Option<f64>,
+    /// Largest step of the adaptive integrators and the fixed step of `ros2`, s (sets
+    /// `sim.max_step`).
+    #[arg(long)]
+    pub max_step: Option<f64>,
+    /// Fixed step of `rk4`, s (sets `sim.rk4_dt`).
+    #[arg(long)]
+    pub rk4_dt: Option<f64>,
     /// Override a scenario value, e.g. `--set contact.k_normal=2000` (repeatable).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
@@ -54,11 +67,34 @@ impl Default for RunArgs {
             coupling: None,
             engine: EngineKind::Reference,
             integrator: None,
+            rtol: None,
+            atol: None,
+            max_step: None,
+            rk4_dt: None,
             set: Vec::new(),
             out: DEFAULT_OUT.into(),
             published: DEFAULT_PUBLISHED.into(),
             no_plots: false,
         }
+    }
+}
+
+impl RunArgs {
+    /// `--set` overrides followed by the integrator settings given as their own flags (which are
+    /// the same overrides of `sim.*`, validated with the scenario).
+    pub fn overrides(&self) -> Vec<String> {
+        let mut set = self.set.clone();
+        for (path, value) in [
+            ("sim.rtol", self.rtol),
+            ("sim.atol", self.atol),
+            ("sim.max_step", self.max_step),
+            ("sim.rk4_dt", self.rk4_dt),
+        ] {
+            if let Some(v) = value {
+                set.push(format!("{path}={v:e}"));
+            }
+        }
+        set
     }
 }
 
@@ -73,7 +109,15 @@ fn emit(text: &str) -> Result<()> {
 
 /// Runs, reports and writes everything for one configuration.
 pub fn run(args: RunArgs) -> Result<()> {
-    let loaded = load_scenario(&args.scenario, &args.set)?;
+    let mut loaded = load_scenario(&args.scenario, &args.overrides())?;
+    // `--rtol` / `--atol` are the tolerances of whichever adaptive integrator runs: validated as
+    // `sim.rtol` / `sim.atol` above, the same values for the Rosenbrock-W method.
+    if let Some(r) = args.rtol {
+        loaded.scenario.sim.implicit_rtol = r;
+    }
+    if let Some(a) = args.atol {
+        loaded.scenario.sim.implicit_atol = a;
+    }
     let published = load_published(&args.published)?;
     let s = &loaded.scenario;
     let coupling = args.coupling.unwrap_or(s.sim.coupling);

@@ -20,6 +20,14 @@ pub use validate::combine_parts;
 /// 801; docs/limits.md).
 pub const MAX_OUTPUT_SAMPLES: usize = 200_000;
 
+/// Relative tolerance of the dynamic coupling's adaptive Rosenbrock-W method when the scenario
+/// has no `sim.implicit_rtol`: with [`DEFAULT_IMPLICIT_ATOL`] the 8 s default run keeps the bar's
+/// centre of mass within 1e-6 m of a converged reference (docs/benchmarks.md, "Work-precision").
+pub const DEFAULT_IMPLICIT_RTOL: f64 = 1e-5;
+
+/// Absolute tolerance (SI state components) paired with [`DEFAULT_IMPLICIT_RTOL`].
+pub const DEFAULT_IMPLICIT_ATOL: f64 = 1e-7;
+
 pub const FORMAT: &str = "eva-sandbox scenario 1";
 
 impl Scenario {

@@ -439,15 +439,25 @@ pub fn contact_time_scale(m_bar: f64, m_sat: f64, contact: &Contact) -> f64 {
     1.0 / omega.max(lambda)
 }
 
-/// Which time integrator the engines use (`"adaptive"` or `"rk4"` in scenario files and on the
-/// command line).
+/// Which time integrator the engines use (`"adaptive"`, `"rk4"`, `"dopri5"`, `"ros2"` or
+/// `"ros34pw2"` in scenario files and on the command line).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum IntegratorKind {
-    /// Embedded Runge-Kutta with error control (`rtol`, `atol`, `max_step`).
+    /// The coupling's embedded method with error control: Dormand-Prince 5(4) for the kinematic
+    /// coupling (`rtol`, `atol`, `max_step`), the Rosenbrock-W method ROS34PW2 for the dynamic
+    /// coupling, whose joint dampers are stiff (`implicit_rtol`, `implicit_atol`, `max_step`).
     Adaptive,
     /// Classical RK4 at the fixed step `rk4_dt`.
     Rk4,
+    /// Dormand-Prince 5(4) with error control (`rtol`, `atol`, `max_step`) on either coupling.
+    Dopri5,
+    /// The linearly implicit Rosenbrock-W method ROS2 (order 2) at the fixed step `max_step`
+    /// (dynamic coupling; the kinematic coupling runs Dormand-Prince 5(4) instead).
+    Ros2,
+    /// The adaptive Rosenbrock-W method ROS34PW2 (order 3(2); `implicit_rtol`, `implicit_atol`,
+    /// `max_step`; dynamic coupling; the kinematic coupling runs Dormand-Prince 5(4) instead).
+    Ros34pw2,
 }
 
 /// Which engine runs the scenario (`"reference"` or `"rapier"` in scenario and study files and on
@@ -522,7 +532,7 @@ macro_rules! choice {
     };
 }
 
-choice!(IntegratorKind, "integrator", "`adaptive` or `rk4`", [Adaptive => "adaptive", Rk4 => "rk4"]);
+choice!(IntegratorKind, "integrator", "`adaptive`, `rk4`, `dopri5`, `ros2` or `ros34pw2`", [Adaptive => "adaptive", Rk4 => "rk4", Dopri5 => "dopri5", Ros2 => "ros2", Ros34pw2 => "ros34pw2"]);
 choice!(EngineKind, "engine", "`reference` or `rapier`", [Reference => "reference", Rapier => "rapier"]);
 choice!(Coupling, "coupling", "`kinematic` or `dynamic`", [Kinematic => "kinematic", Dynamic => "dynamic"]);
 
@@ -539,6 +549,11 @@ pub struct Sim {
     pub rtol: f64,
     /// Absolute tolerance of the adaptive integrator (SI state components).
     pub atol: f64,
+    /// Relative tolerance of the adaptive Rosenbrock-W method ROS34PW2 (the dynamic coupling's
+    /// `adaptive` and `ros34pw2`); `sim.implicit_rtol`, optional.
+    pub implicit_rtol: f64,
+    /// Absolute tolerance of ROS34PW2 (SI state components); `sim.implicit_atol`, optional.
+    pub implicit_atol: f64,
     /// Largest step of the adaptive integrator, s.
     pub max_step: f64,
     /// Step of the fixed-step RK4 integrator, s.

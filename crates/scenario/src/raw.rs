@@ -215,6 +215,12 @@ pub struct RawSim {
     /// Optional (absent: `"stop"`).
     #[serde(default)]
     pub on_capture_loss: Option<Choice>,
+    /// Optional (absent: [`crate::DEFAULT_IMPLICIT_RTOL`]).
+    #[serde(default)]
+    pub implicit_rtol: Option<Quantity<f64>>,
+    /// Optional (absent: [`crate::DEFAULT_IMPLICIT_ATOL`]).
+    #[serde(default)]
+    pub implicit_atol: Option<Quantity<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -68,7 +68,10 @@ fn choice_spellings_round_trip_through_from_str_display_and_serde() {
     }
     check(EngineKind::ALL, &["reference", "rapier"]);
     check(Coupling::ALL, &["kinematic", "dynamic"]);
-    check(IntegratorKind::ALL, &["adaptive", "rk4"]);
+    check(
+        IntegratorKind::ALL,
+        &["adaptive", "rk4", "dopri5", "ros2", "ros34pw2"],
+    );
 }
 
 #[test]
@@ -76,7 +79,7 @@ fn unknown_choice_names_what_and_the_spellings() {
     let e = "rk5".parse::<IntegratorKind>().unwrap_err();
     assert_eq!(
         e.to_string(),
-        "unknown integrator `rk5`: expected `adaptive` or `rk4`"
+        "unknown integrator `rk5`: expected `adaptive`, `rk4`, `dopri5`, `ros2` or `ros34pw2`"
     );
 }
 

@@ -427,6 +427,20 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         return Err(cx.value_err("sim.rtol", fmt_num(rtol), "must be < 1"));
     }
     let atol = cx.scalar(&s.atol, "sim.atol", "1", Positive)?;
+    let implicit_rtol = match &s.implicit_rtol {
+        None => crate::DEFAULT_IMPLICIT_RTOL,
+        Some(q) => {
+            let r = cx.scalar(q, "sim.implicit_rtol", "1", Positive)?;
+            if r >= 1.0 {
+                return Err(cx.value_err("sim.implicit_rtol", fmt_num(r), "must be < 1"));
+            }
+            r
+        }
+    };
+    let implicit_atol = match &s.implicit_atol {
+        None => crate::DEFAULT_IMPLICIT_ATOL,
+        Some(q) => cx.scalar(q, "sim.implicit_atol", "1", Positive)?,
+    };
     let max_step = cx.scalar(&s.max_step, "sim.max_step", "s", Positive)?;
     let max_step_bound = 0.5 * tau;
     if max_step > max_step_bound {
@@ -460,10 +474,9 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             )
         })
     };
-    let integrator = match choice(&s.integrator, "sim.integrator", &["adaptive", "rk4"])? {
-        0 => IntegratorKind::Adaptive,
-        _ => IntegratorKind::Rk4,
-    };
+    let integrator_names: Vec<&str> = IntegratorKind::ALL.iter().map(|k| k.name()).collect();
+    let integrator =
+        IntegratorKind::ALL[choice(&s.integrator, "sim.integrator", &integrator_names)?];
     let engine = match choice(&s.engine, "sim.engine", &["reference", "rapier"])? {
         0 => EngineKind::Reference,
         _ => EngineKind::Rapier,
@@ -485,6 +498,8 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
         integrator,
         rtol,
         atol,
+        implicit_rtol,
+        implicit_atol,
         max_step,
         rk4_dt,
         engine,

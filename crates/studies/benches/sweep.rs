@@ -1,7 +1,8 @@
 //! Sweep benchmarks: the 1,000-case compliance sweep (`assets/studies/compliance_1000.json`) on the
-//! reference engine's kinematic coupling, against two baselines timed in the same run: one case of
-//! the same engine (so `1000 x case / sweep` is the parallel speed-up), and the same sweep with a
-//! closed-form runner (the machinery's own overhead: case list, rayon, JSON lines, locking).
+//! reference engine's kinematic and dynamic couplings, against two baselines timed in the same
+//! run: one case of the same engine and coupling (so `1000 x case / sweep` is the parallel
+//! speed-up), and the same sweep with a closed-form runner (the machinery's own overhead: case
+//! list, rayon, JSON lines, locking).
 
 use std::io;
 use std::time::Duration;
@@ -14,7 +15,11 @@ const SCENARIO: &str = include_str!("../../../assets/sts49.json");
 const CAPTURE: &str = include_str!("../../../assets/capture.json");
 const STUDY: &str = include_str!("../../../assets/studies/compliance_1000.json");
 
-fn reference_case(spec: &CaseSpec, capture: &CaptureParams) -> Result<CaseOutcome, String> {
+fn reference_case(
+    spec: &CaseSpec,
+    capture: &CaptureParams,
+    coupling: Coupling,
+) -> Result<CaseOutcome, String> {
     let pairs: Vec<(String, String)> = spec
         .params
         .iter()
@@ -23,7 +28,7 @@ fn reference_case(spec: &CaseSpec, capture: &CaptureParams) -> Result<CaseOutcom
     let text = scenario::apply_overrides(SCENARIO, &pairs).map_err(|e| e.to_string())?;
     let s =
         scenario::Scenario::from_json_str(&text, "assets/sts49.json").map_err(|e| e.to_string())?;
-    let traj = engines::sweep_trajectory(EngineKind::Reference, Coupling::Kinematic, &s)?;
+    let traj = engines::sweep_trajectory(EngineKind::Reference, coupling, &s)?;
     let rows = studies::trajectory::rows_from_trajectory(
         &traj,
         &s.satellite.ring.normal_body.into_inner(),
@@ -73,9 +78,16 @@ fn benches(c: &mut Criterion) {
         case: 0,
         params: vec![],
     };
-    g.bench_function("case/reference_kinematic_default", |b| {
-        b.iter(|| reference_case(&default_case, &capture).expect("the default case runs"))
-    });
+    for (name, coupling) in [
+        ("case/reference_kinematic_default", Coupling::Kinematic),
+        ("case/reference_dynamic_default", Coupling::Dynamic),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                reference_case(&default_case, &capture, coupling).expect("the default case runs")
+            })
+        });
+    }
     g.bench_function("sweep/compliance_1000/closed_form_2_threads", |b| {
         b.iter(|| {
             pool.install(|| run_cases(&cases, &closed_form, &mut io::sink(), &|_| {}))
@@ -83,22 +95,33 @@ fn benches(c: &mut Criterion) {
         })
     });
     g.measurement_time(Duration::from_secs(30));
-    g.bench_function("sweep/compliance_1000/reference_kinematic_2_threads", |b| {
-        b.iter(|| {
-            let stats = pool
-                .install(|| {
-                    run_cases(
-                        &cases,
-                        &|s: &CaseSpec| reference_case(s, &capture),
-                        &mut io::sink(),
-                        &|_| {},
-                    )
-                })
-                .expect("sink");
-            assert_eq!(stats.ok + stats.failed, 1000);
-            stats
-        })
-    });
+    for (name, coupling) in [
+        (
+            "sweep/compliance_1000/reference_kinematic_2_threads",
+            Coupling::Kinematic,
+        ),
+        (
+            "sweep/compliance_1000/reference_dynamic_2_threads",
+            Coupling::Dynamic,
+        ),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let stats = pool
+                    .install(|| {
+                        run_cases(
+                            &cases,
+                            &|s: &CaseSpec| reference_case(s, &capture, coupling),
+                            &mut io::sink(),
+                            &|_| {},
+                        )
+                    })
+                    .expect("sink");
+                assert_eq!(stats.ok + stats.failed, 1000);
+                stats
+            })
+        });
+    }
     g.finish();
 }
 

@@ -5,7 +5,7 @@ use studies::{CaptureParams, Study};
 
 const SCENARIO: &str = include_str!("../../../assets/sts49.json");
 
-const STUDIES: [(&str, &str, usize); 7] = [
+const STUDIES: [(&str, &str, usize); 8] = [
     (
         "compliance",
         include_str!("../../../assets/studies/compliance.json"),
@@ -39,6 +39,11 @@ const STUDIES: [(&str, &str, usize); 7] = [
     (
         "compliance_1000",
         include_str!("../../../assets/studies/compliance_1000.json"),
+        1000,
+    ),
+    (
+        "compliance_1000_dynamic",
+        include_str!("../../../assets/studies/compliance_1000_dynamic.json"),
         1000,
     ),
 ];

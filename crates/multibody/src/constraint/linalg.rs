@@ -37,7 +37,12 @@ pub(crate) struct TreeFactor {
     /// `L[i][i]`.
     diag: Vec<f64>,
     tmp: Vec<f64>,
+    /// Row-major `n x BLOCK` scratch of [`Self::solve_lt_columns`].
+    block: Vec<f64>,
 }
+
+/// Columns solved together by [`TreeFactor::solve_lt_columns`]: one weld's six rows.
+const BLOCK: usize = 6;
 
 impl TreeFactor {
     /// The dof tree of `model` (bodies are stored parents first, so body order is a topological order).
@@ -80,6 +85,7 @@ impl TreeFactor {
             lower,
             diag: vec![0.0; n],
             tmp: vec![0.0; n],
+            block: vec![0.0; n * BLOCK],
         }
     }
 
@@ -139,6 +145,57 @@ impl TreeFactor {
         }
     }
 
+    /// [`Self::solve_lt`] for every column of `b` (model order, `n x nc`) into the columns of
+    /// `out` (tree order), six columns at a time: each ancestor update is then one six-wide
+    /// operation on a row of a row-major block instead of six scattered ones. Every column gets
+    /// the same operations in the same order as from [`Self::solve_lt`].
+    pub(crate) fn solve_lt_columns(&mut self, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
+        let n = self.n;
+        let nc = b.ncols();
+        let mut blk = std::mem::take(&mut self.block);
+        blk.resize(n * BLOCK, 0.0);
+        let (bd, od) = (b.as_slice(), out.as_mut_slice());
+        let mut c0 = 0;
+        while c0 < nc {
+            let width = (nc - c0).min(BLOCK);
+            let mut top = 0;
+            for (k, &p) in self.perm.iter().enumerate() {
+                let row = &mut blk[k * BLOCK..k * BLOCK + BLOCK];
+                for c in 0..BLOCK {
+                    row[c] = if c < width { bd[(c0 + c) * n + p] } else { 0.0 };
+                }
+                if row.iter().any(|&x| x != 0.0) {
+                    top = k + 1;
+                }
+            }
+            for i in (0..top).rev() {
+                let d = self.diag[i];
+                let mut x = [0.0; BLOCK];
+                for c in 0..BLOCK {
+                    x[c] = blk[i * BLOCK + c] / d;
+                    blk[i * BLOCK + c] = x[c];
+                }
+                if x.iter().any(|&v| v != 0.0) {
+                    let (lo, hi) = (self.off[i], self.off[i + 1]);
+                    for (&j, &l) in self.anc[lo..hi].iter().zip(&self.lower[lo..hi]) {
+                        let row = &mut blk[j * BLOCK..j * BLOCK + BLOCK];
+                        for c in 0..BLOCK {
+                            row[c] -= l * x[c];
+                        }
+                    }
+                }
+            }
+            for c in 0..width {
+                let col = &mut od[(c0 + c) * n..(c0 + c + 1) * n];
+                for (k, v) in col.iter_mut().enumerate() {
+                    *v = blk[k * BLOCK + c];
+                }
+            }
+            c0 += width;
+        }
+        self.block = blk;
+    }
+
     /// Solves `L x = w` for `w` in tree order (overwritten); `x` is written to `out` in model order.
     pub(crate) fn solve_l(&self, w: &mut [f64], out: &mut [f64]) {
         for i in 0..self.n {
@@ -163,28 +220,65 @@ impl TreeFactor {
     }
 }
 
-/// `s = W^T W` (lower triangle and its mirror) for the `nv x nc` matrix `w`, column dot products
-/// over the rows up to the last one with a nonzero entry (for `W = L^-T J^T` in tree order, the
-/// bodies no weld touches, such as the satellite, come last and are skipped).
+/// `s = W^T W` (lower triangle and its mirror) for the `nv x nc` matrix `w`. Each column's dot
+/// products run only over the rows between its first and last nonzero entries (for
+/// `W = L^-T J^T` in tree order a weld's columns are nonzero on the dofs between it and the root,
+/// and the bodies no weld touches, such as the satellite, come last), with four partial sums so
+/// that the products do not wait on one addition chain.
 pub(crate) fn gram_in_place(w: &DMatrix<f64>, s: &mut DMatrix<f64>) {
     let (nv, nc) = (w.nrows(), w.ncols());
     let data = w.as_slice();
-    let mut rows = 0;
-    for c in 0..nc {
-        let col = &data[c * nv..(c + 1) * nv];
-        if let Some(i) = col.iter().rposition(|&x| x != 0.0) {
-            rows = rows.max(i + 1);
+    // Column ranges [lo, hi) of the nonzero entries; nc is small (3 welds: 18), so a fixed array
+    // covers it and larger systems fall back to the full range.
+    const MAX_RANGES: usize = 64;
+    let mut ranges = [(0usize, nv); MAX_RANGES];
+    if nc <= MAX_RANGES {
+        for (c, r) in ranges.iter_mut().enumerate().take(nc) {
+            let col = &data[c * nv..(c + 1) * nv];
+            *r = match col.iter().position(|&x| x != 0.0) {
+                Some(lo) => (
+                    lo,
+                    col.iter().rposition(|&x| x != 0.0).map_or(lo, |i| i + 1),
+                ),
+                None => (0, 0),
+            };
         }
     }
     for a in 0..nc {
-        let wa = &data[a * nv..a * nv + rows];
+        let ra = if nc <= MAX_RANGES { ranges[a] } else { (0, nv) };
         for b in 0..=a {
-            let wb = &data[b * nv..b * nv + rows];
-            let v: f64 = wa.iter().zip(wb).map(|(x, y)| x * y).sum();
+            let rb = if nc <= MAX_RANGES { ranges[b] } else { (0, nv) };
+            let (lo, hi) = (ra.0.max(rb.0), ra.1.min(rb.1));
+            let v = if lo < hi {
+                dot4(
+                    &data[a * nv + lo..a * nv + hi],
+                    &data[b * nv + lo..b * nv + hi],
+                )
+            } else {
+                0.0
+            };
             s[(a, b)] = v;
             s[(b, a)] = v;
         }
     }
+}
+
+/// `x . y` with four partial sums (`x`, `y` of equal length).
+fn dot4(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let (xr, yr) = (xc.remainder(), yc.remainder());
+    for (a, b) in xc.zip(yc) {
+        acc[0] += a[0] * b[0];
+        acc[1] += a[1] * b[1];
+        acc[2] += a[2] * b[2];
+        acc[3] += a[3] * b[3];
+    }
+    let mut tail = 0.0;
+    for (a, b) in xr.iter().zip(yr) {
+        tail += a * b;
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Semidefinite Cholesky `a = L L^T` in place (symmetric `a`, `n x n`): a pivot below
@@ -406,6 +500,28 @@ mod tests {
         }
         let minv = m.clone().try_inverse().unwrap();
         assert!((w.transpose() * &w - &minv).amax() < 1e-10 * minv.amax());
+        // The blocked solve gives the same columns, bit for bit, for any number of columns
+        // (a partial last block included), and the sparse Gram matrix the dense one.
+        let b = DMatrix::from_fn(n, 9, |i, c| {
+            if (i + c) % 4 == 0 {
+                0.0
+            } else {
+                ((i * 3 + c * 5) as f64).cos()
+            }
+        });
+        let mut one = DMatrix::zeros(n, 9);
+        for c in 0..9 {
+            tree.solve_lt(b.column(c).as_slice(), one.column_mut(c).as_mut_slice());
+        }
+        let mut blocked = DMatrix::from_element(n, 9, f64::NAN);
+        tree.solve_lt_columns(&b, &mut blocked);
+        for (x, y) in one.iter().zip(blocked.iter()) {
+            assert!(x == y, "{x} vs {y}");
+        }
+        let mut s = DMatrix::zeros(9, 9);
+        gram_in_place(&blocked, &mut s);
+        let dense = blocked.transpose() * &blocked;
+        assert!((s - &dense).amax() < 1e-13 * dense.amax());
     }
 
     #[test]

@@ -250,6 +250,14 @@ pub struct ConstrainedSystem<'m, F: Forcing> {
     pub caching: bool,
     /// Stage-equation data of the linearly implicit integrator (see [`LinearlyImplicit`]).
     implicit: ImplicitData,
+    /// How many further steps [`LinearlyImplicit::prepare`] may keep the stage-equation
+    /// operator of an earlier step (its mass matrix, constraint rows, damping and the
+    /// factorisation of `M + g h D`) while `g h` is unchanged, instead of forming it again at the
+    /// step's state (0, the default: every step). A Rosenbrock-W method keeps its order with any
+    /// operator; an operator a few steps old only shifts the damping it treats implicitly by the
+    /// change of `M`, `J` and `D` over those steps. "Unchanged" is within 1 %: steps landing on
+    /// output times differ from each other in the last bits.
+    pub implicit_reuse: usize,
 }
 
 /// What [`ConstrainedSystem::prepare`] keeps for the stage solves of one ROS2 step: the mass
@@ -257,6 +265,8 @@ pub struct ConstrainedSystem<'m, F: Forcing> {
 /// the factorisation of `M + g h D` with its constraint space.
 struct ImplicitData {
     gamma_h: f64,
+    /// Steps the operator has been reused for; `None` before the first [`LinearlyImplicit::prepare`].
+    age: Option<usize>,
     has_damping: bool,
     mass: DMatrix<f64>,
     damping: DMatrix<f64>,
@@ -349,8 +359,10 @@ impl<'m, F: Forcing> ConstrainedSystem<'m, F> {
             y_before: vec![0.0; nq + nv],
             projection_stats: ProjectionStats::default(),
             caching: true,
+            implicit_reuse: 0,
             implicit: ImplicitData {
                 gamma_h: 0.0,
+                age: None,
                 has_damping: false,
                 mass: DMatrix::zeros(nv, nv),
                 damping: DMatrix::zeros(nv, nv),
@@ -585,13 +597,7 @@ impl<'m, F: Forcing> ConstrainedSystem<'m, F> {
     /// `W = L^-T J^T` and `S = W^T W = J M^-1 J^T`, factored semidefinitely (needs the mass factor and
     /// `jt`).
     fn factor_constraint_space(&mut self) {
-        let nc = self.nc();
-        for c in 0..nc {
-            self.tree.solve_lt(
-                self.jt.column(c).as_slice(),
-                self.w_mat.column_mut(c).as_mut_slice(),
-            );
-        }
+        self.tree.solve_lt_columns(&self.jt, &mut self.w_mat);
         gram_in_place(&self.w_mat, &mut self.s_mat);
         cholesky_semidefinite_in_place(&mut self.s_mat, REL_PIVOT_TOL, &mut self.active);
     }
@@ -786,6 +792,17 @@ impl<F: Forcing> OdeSystem for ConstrainedSystem<'_, F> {
 /// The configuration part is `k_q = r_q`.
 impl<F: Forcing> LinearlyImplicit for ConstrainedSystem<'_, F> {
     fn prepare(&mut self, t: f64, y: &[f64], gamma_h: f64) {
+        if let Some(age) = self.implicit.age {
+            // Steps that land on output times differ from the controller's step in the last
+            // bits: an operator made at a step within 1 % is kept (as the operator of a slightly
+            // different `A`, which a W-method allows).
+            let same_step = (gamma_h - self.implicit.gamma_h).abs() <= 0.01 * gamma_h;
+            if self.caching && age < self.implicit_reuse && same_step {
+                self.implicit.age = Some(age + 1);
+                return;
+            }
+        }
+        self.implicit.age = Some(0);
         // The derivative at (t, y) was just evaluated: M, J^T, W and S are there (else evaluate).
         if let Err(e) = self.evaluate(t, y) {
             self.error.get_or_insert(e);
@@ -819,12 +836,7 @@ impl<F: Forcing> LinearlyImplicit for ConstrainedSystem<'_, F> {
             });
         }
         if nc > 0 {
-            for c in 0..nc {
-                im.tree_gamma.solve_lt(
-                    im.jt.column(c).as_slice(),
-                    im.w_gamma.column_mut(c).as_mut_slice(),
-                );
-            }
+            im.tree_gamma.solve_lt_columns(&im.jt, &mut im.w_gamma);
             gram_in_place(&im.w_gamma, &mut im.s_gamma);
             cholesky_semidefinite_in_place(&mut im.s_gamma, REL_PIVOT_TOL, &mut im.active_gamma);
         }

@@ -39,12 +39,27 @@ fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
     const TOL_ROS2_BAR: f64 = 2e-4; // m
     const TOL_ROS2_ANGLE: f64 = 2e-4; // rad
     let scn = scenario();
-    let reference = simulate(&scn, &DynamicOptions::from_scenario(&scn)).unwrap();
+    let mut dopri5 = DynamicOptions::from_scenario(&scn);
+    dopri5.integrator = DynamicIntegrator::Adaptive {
+        rtol: scn.sim.rtol,
+        atol: scn.sim.atol,
+        max_step: scn.sim.max_step,
+    };
+    let reference = simulate(&scn, &dopri5).unwrap();
     let ros2 = |dt: f64| {
         let mut o = DynamicOptions::from_scenario(&scn);
         o.integrator = DynamicIntegrator::Ros2 { dt };
         simulate(&scn, &o).unwrap()
     };
+    // The default (ROS34PW2 at sim.implicit_rtol / implicit_atol): the bar within 1e-6 m of
+    // DOPRI5 at the scenario tolerance over the run (measured 4.8e-7 m; DOPRI5 itself is within
+    // 3e-10 m of DOPRI5 at rtol 1e-11), closure to round-off.
+    const TOL_DEFAULT_BAR: f64 = 1e-6; // m
+    let default = simulate(&scn, &DynamicOptions::from_scenario(&scn)).unwrap();
+    assert!(matches!(
+        DynamicOptions::from_scenario(&scn).integrator,
+        DynamicIntegrator::Ros34Pw2 { .. }
+    ));
     let (r10, r2) = (ros2(0.01), ros2(0.0025));
     let rs = &reference.trajectory.samples;
     let v_ref = rs.last().unwrap().satellite.velocity.x;
@@ -90,7 +105,12 @@ fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
     );
     assert_eq!(reference.nv, 43);
     assert!((last.t - scn.sim.duration).abs() < 1e-12);
-    for run in [&reference, &r10, &r2] {
+    assert!(
+        e_bar(&default) < TOL_DEFAULT_BAR,
+        "default integrator: bar off by {} m",
+        e_bar(&default)
+    );
+    for run in [&reference, &r10, &r2, &default] {
         assert!(
             run.max_closure_position < TOL_CLOSURE,
             "{}",
