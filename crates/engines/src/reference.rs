@@ -48,8 +48,8 @@ fn simulate_dynamic(
     opts: &SimOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<EngineRun> {
-    use reference_engine::dynamic::{self, DynamicIntegrator, DynamicOptions};
-    let o = match opts.integrator {
+    use reference_engine::dynamic::{self, DynamicOptions};
+    let mut o = match opts.integrator {
         Some(kind) => {
             let mut with = s.clone();
             with.sim.integrator = kind;
@@ -57,7 +57,6 @@ fn simulate_dynamic(
         }
         None => DynamicOptions::from_scenario(s),
     };
-    let mut o = o;
     if let Some(t) = opts.stop_at {
         o.duration = o.duration.min(t);
     }
