@@ -251,3 +251,47 @@ fn continuing_after_the_capture_loss_leaves_the_bar_free_of_the_ring() {
         }
     }
 }
+
+/// `sim.on_capture_loss = continue` is the kinematic coupling's: in the dynamic coupling it is an
+/// error naming the field, from the scenario file (its own `sim.coupling`) and from both engines
+/// (a coupling chosen on the command line).
+#[test]
+fn continuing_after_a_loss_is_refused_in_the_dynamic_coupling() {
+    let text = scenario::apply_overrides(
+        ASSET,
+        &[
+            ("sim.on_capture_loss", "continue"),
+            ("sim.coupling", "dynamic"),
+        ],
+    )
+    .expect("overrides apply");
+    let err = Scenario::from_json_str(&text, "assets/sts49.json")
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        err.contains("assets/sts49.json")
+            && err.contains("sim.on_capture_loss")
+            && err.contains("kinematic coupling only"),
+        "{err}"
+    );
+    let s = scenario_with(&[("sim.on_capture_loss", "continue")]);
+    let opts = engines::SimOptions {
+        coupling: scenario::Coupling::Dynamic,
+        integrator: None,
+        posture: true,
+        stop_at: Some(0.1),
+    };
+    for engine in [
+        scenario::EngineKind::Reference,
+        scenario::EngineKind::Rapier,
+    ] {
+        let err = match engines::simulate(engine, &s, "assets/sts49.json", &opts, &mut |_| {}) {
+            Ok(_) => panic!("{engine:?}: the dynamic coupling ran with continue"),
+            Err(e) => format!("{e:#}"),
+        };
+        assert!(
+            err.contains("sim.on_capture_loss = \"continue\"") && err.contains("kinematic"),
+            "{engine:?}: {err}"
+        );
+    }
+}

@@ -109,3 +109,64 @@ fn rapier_dynamic_coupling_agrees_with_the_reference() {
         },
     );
 }
+
+/// The agreement asked of `sandbox compare` on the capture model (mouth gate, runs ending at the
+/// capture loss, posture rule, one arm extension), in both couplings: contact start and end per
+/// side within 5 ms, satellite final velocity within 2 %, loop closure below 1e-6 m in both
+/// engines. Kinematic: the compare defaults (parry ring, 1 ms, 1 iteration; measured 2 ms, 0.07 %,
+/// IK residual 1e-9 m). Dynamic: the analytic ring at 1 ms with 2 iterations, where rapier's soft
+/// loop closures drift less than 1e-6 m (measured 3.8e-7 m; at the 2 ms / 1 iteration default
+/// they drift 5.5e-6 m, see docs/validation.md, "rapier convergence").
+#[test]
+fn compare_thresholds_hold_in_both_couplings_on_the_capture_model() {
+    const TOL_CONTACT_TIME: f64 = 5e-3; // s
+    const TOL_VELOCITY: f64 = 0.02; // relative
+    const TOL_LOOP: f64 = 1e-6; // m
+    let s = scenario();
+    let thresholds = Thresholds {
+        contact_time: TOL_CONTACT_TIME,
+        velocity_rel: TOL_VELOCITY,
+        rates_rel: 0.005,
+        bar_position_rms: 5e-3,
+    };
+    // Kinematic.
+    let k = reference_engine::kinematic::KinematicSettings::from_scenario(&s);
+    let reference = reference_engine::kinematic::run(&s, &k, &mut |_| {}).expect("reference run");
+    let ik = reference
+        .samples
+        .iter()
+        .map(|x| x.posture.as_ref().expect("posture").report.residual)
+        .fold(0.0, f64::max);
+    assert!(ik < TOL_LOOP, "reference IK residual {ik}");
+    assert!(
+        reference.capture_lost.is_some(),
+        "the as-flown attempt is lost"
+    );
+    let rapier = run(&s, &RapierOptions::for_coupling(Coupling::Kinematic)).expect("rapier run");
+    assert!(rapier.capture_lost.is_some());
+    assert!(
+        rapier.max_loop_drift() < TOL_LOOP,
+        "rapier IK residual {}",
+        rapier.max_loop_drift()
+    );
+    let c = compare(&reference.trajectory(), &rapier.trajectory).expect("comparable");
+    check(&c, &thresholds);
+    // Dynamic.
+    let d = reference_engine::dynamic::DynamicOptions::from_scenario(&s);
+    let reference = reference_engine::dynamic::simulate(&s, &d).expect("reference run");
+    assert!(reference.max_closure_position < TOL_LOOP);
+    let o = RapierOptions {
+        contact_geometry: ContactGeometry::Analytic,
+        dt: 1e-3,
+        solver_iterations: 2,
+        ..RapierOptions::for_coupling(Coupling::Dynamic)
+    };
+    let rapier = run(&s, &o).expect("rapier run");
+    assert!(
+        rapier.max_loop_drift() < TOL_LOOP,
+        "rapier loop drift {} m",
+        rapier.max_loop_drift()
+    );
+    let c = compare(&reference.trajectory, &rapier.trajectory).expect("comparable");
+    check(&c, &thresholds);
+}

@@ -1,21 +1,18 @@
 //! The anatomical angle convention `R_distal_in_proximal = Rx(roll) Ry(yaw) Rz(pitch)` and its rate
 //! matrices (`docs/model.md`).
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::Matrix3;
 
-/// `Rx(roll) Ry(yaw) Rz(pitch)` (`docs/model.md`).
+/// `Rx(roll) Ry(yaw) Rz(pitch)` (`docs/model.md`; the one definition is [`scenario::ryp_matrix`]).
 pub fn ryp_matrix(roll: f64, yaw: f64, pitch: f64) -> Matrix3<f64> {
-    let rx = Rotation3::from_axis_angle(&Vector3::x_axis(), roll);
-    let ry = Rotation3::from_axis_angle(&Vector3::y_axis(), yaw);
-    let rz = Rotation3::from_axis_angle(&Vector3::z_axis(), pitch);
-    (rx * ry * rz).into_inner()
+    scenario::ryp_matrix(roll, yaw, pitch)
 }
 
-/// Inverse of [`ryp_matrix`]: `(roll, yaw, pitch)` with yaw in `[-pi/2, pi/2]`.
+/// The principal inverse of [`ryp_matrix`]: `(roll, yaw, pitch)` with yaw in `[-pi/2, pi/2]`
+/// ([`scenario::ryp_principal`]). A joint's angles are read back with its range of motion instead
+/// ([`scenario::BallReadback`]): past 90 deg of yaw the principal triple is the other posture.
 pub fn ryp_angles(r: &Matrix3<f64>) -> (f64, f64, f64) {
-    let yaw = r[(0, 2)].clamp(-1.0, 1.0).asin();
-    let roll = (-r[(1, 2)]).atan2(r[(2, 2)]);
-    let pitch = (-r[(0, 1)]).atan2(r[(0, 0)]);
+    let [roll, yaw, pitch] = scenario::ryp_principal(r);
     (roll, yaw, pitch)
 }
 

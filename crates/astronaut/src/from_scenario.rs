@@ -37,6 +37,7 @@ pub fn spec_from_scenario(scn: &scenario::Scenario, free_bodies: bool) -> Astron
             distal: (j.child != scenario::GROUND).then(|| j.child.clone()),
             origin_in_proximal: j.origin_in_parent,
             initial: j.initial.clone(),
+            readback: j.ball_readback(),
         })
         .collect();
     let palms = vec![

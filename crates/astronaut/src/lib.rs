@@ -12,7 +12,7 @@ pub use from_scenario::spec_from_scenario;
 pub use mjcf::astronaut_mjcf;
 pub use tree::{
     default_right_foot_inertia, AnatomicalJointKind, Astronaut, AstronautFrames, AstronautJoint,
-    AstronautSpec, BallJoints, FreeBodySpec, JointSpec, SegmentSpec,
+    AstronautSpec, BallJoints, FreeBodySpec, JointSpec, SegmentSpec, EULER_CHAIN_MIN_COS_YAW,
 };
 
 #[cfg(test)]

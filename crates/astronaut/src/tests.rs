@@ -242,3 +242,81 @@ fn bad_specs_are_errors_naming_the_problem() {
         "scenario astronaut: joint `l_knee`: 2 initial angles, expected 1"
     );
 }
+
+/// Forward dynamics past 90 deg of yaw is correct on the Euler chain (it equals the quaternion
+/// model's, mapped by `E`), and at yaw = 90 deg it is an error naming the joint, not a panic.
+#[test]
+fn euler_chain_forward_dynamics_past_and_at_gimbal_lock() {
+    // Two ABA passes on differently parametrised models, accelerations of ~1e3 rad/s^2.
+    const TOL_ACCEL: f64 = 1e-9;
+    let scn = scenario();
+    let e = Astronaut::from_scenario(&scn, BallJoints::EulerChain, false).unwrap();
+    let qm = Astronaut::from_scenario(&scn, BallJoints::Quaternion, false).unwrap();
+    let wrist = e.joints.iter().find(|j| j.name == "r_wrist").unwrap();
+    let mut angles = e.initial_angles();
+    for (k, x) in [10.0f64, 100.0, 20.0].iter().enumerate() {
+        angles[wrist.idx_angle + k] = x.to_radians();
+    }
+    let zero = DVector::zeros(31);
+    let tau_q = DVector::from_fn(31, |i, _| ((i as f64) * 0.37).sin());
+    // The same generalised force in Euler coordinates: tau_e = E^T tau_q (equal power).
+    let tau_e = qm.angle_torques(&angles, &tau_q);
+    let mut we = Workspace::new(&e.model);
+    let mut wq = Workspace::new(&qm.model);
+    let qdd_e = e
+        .forward_dynamics(&mut we, &e.q_from_angles(&angles), &zero, &tau_e, None)
+        .expect("yaw 100 deg is no gimbal lock")
+        .clone();
+    let a_q = qm
+        .forward_dynamics(&mut wq, &qm.q_from_angles(&angles), &zero, &tau_q, None)
+        .expect("quaternion balls")
+        .clone();
+    let mapped = qm.a_from_angle_accels(&angles, &zero, &qdd_e);
+    let scale = a_q.amax();
+    assert!(scale > 1.0, "{scale}");
+    assert!(
+        (&mapped - &a_q).amax() < TOL_ACCEL * scale,
+        "{}",
+        (&mapped - &a_q).amax()
+    );
+    angles[wrist.idx_angle + 1] = std::f64::consts::FRAC_PI_2;
+    let err = e
+        .forward_dynamics(&mut we, &e.q_from_angles(&angles), &zero, &tau_e, None)
+        .unwrap_err();
+    assert!(
+        matches!(&err, crate::AstronautError::GimbalLock { joint, .. } if joint == "r_wrist"),
+        "{err}"
+    );
+    assert!(
+        err.to_string().contains("`r_wrist`: yaw 90.00 deg"),
+        "{err}"
+    );
+    // The quaternion model has no such posture.
+    assert!(qm
+        .forward_dynamics(&mut wq, &qm.q_from_angles(&angles), &zero, &tau_q, None)
+        .is_ok());
+}
+
+/// The generic solver at the same gimbal lock: an error naming the body, not 1e34 rad/s^2 of
+/// round-off (what ABA returned there before it compared the joint inertia with its scale).
+#[test]
+fn try_aba_reports_an_euler_chain_at_gimbal_lock() {
+    let scn = scenario();
+    let e = Astronaut::from_scenario(&scn, BallJoints::EulerChain, false).unwrap();
+    let wrist = e.joints.iter().find(|j| j.name == "r_wrist").unwrap();
+    let mut angles = e.initial_angles();
+    angles[wrist.idx_angle + 1] = std::f64::consts::FRAC_PI_2;
+    let zero = DVector::zeros(31);
+    let tau = DVector::from_fn(31, |i, _| ((i as f64) * 0.37).sin());
+    let mut ws = Workspace::new(&e.model);
+    let err = multibody::aba::try_aba(
+        &e.model,
+        &mut ws,
+        &e.q_from_angles(&angles),
+        &zero,
+        &tau,
+        None,
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("r_wrist"), "{err}");
+}

@@ -24,12 +24,18 @@
 //! world_from_body), `v` = `name.wx, wy, wz, vx, vy, vz` (body twist in body axes).
 //! [`Astronaut::angle_names`] lists the 31 anatomical angles in the same joint order.
 
-use crate::angles::{ryp_angles, ryp_matrix, ryp_rate_matrix, ryp_rate_matrix_dot};
+use crate::angles::{ryp_matrix, ryp_rate_matrix, ryp_rate_matrix_dot};
 use crate::error::AstronautError;
 use multibody::joint::{quat_to_matrix, quat_to_slice, JointModel};
 use multibody::kinematics::frame_placement;
 use multibody::{Model, ModelBuilder, ModelError, SpatialInertia, Transform, Workspace};
 use nalgebra::{DVector, Matrix3, Rotation3, UnitQuaternion, Vector3};
+
+/// Smallest `|cos(yaw)|` of an Euler-chain ball for which [`Astronaut::forward_dynamics`] solves:
+/// the joint inertia about the roll axis scales with `cos^2(yaw)`, so below 1e-6 (yaw within
+/// 5.7e-5 deg of +-90 deg) it is 1e-12 of the segment's and the accelerations carry round-off of
+/// 1e-4 relative and more.
+pub const EULER_CHAIN_MIN_COS_YAW: f64 = 1e-6;
 
 /// How to model the ball joints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,6 +85,9 @@ pub struct JointSpec {
     pub origin_in_proximal: Vector3<f64>,
     /// Initial anatomical angles (rad): roll, yaw, pitch for a ball, one for a hinge.
     pub initial: Vec<f64>,
+    /// How a quaternion ball's rotation is read back as angles (its range of motion and bias;
+    /// [`scenario::BallReadback`]). Unused by hinges and Euler chains, whose coordinates are angles.
+    pub readback: scenario::BallReadback,
 }
 
 /// A free rigid body (satellite, capture bar) in its own body frame.
@@ -133,6 +142,8 @@ pub struct AstronautJoint {
     pub idx_angle: usize,
     /// Initial anatomical angles (rad).
     pub initial: Vec<f64>,
+    /// Read-back of a quaternion ball's rotation ([`JointSpec::readback`]).
+    pub readback: scenario::BallReadback,
 }
 
 /// Indices of the operational frames.
@@ -390,6 +401,7 @@ impl Astronaut {
                 idx_v: first.idx_v,
                 idx_angle: angle_names.len(),
                 initial: j.initial.clone(),
+                readback: j.readback,
             });
             angle_names.extend(names.iter().map(|s| format!("{}.{s}", j.name)));
         }
@@ -498,7 +510,8 @@ impl Astronaut {
         }
     }
 
-    /// The 31 anatomical angles of a configuration (yaw in `[-pi/2, pi/2]` for quaternion balls).
+    /// The 31 anatomical angles of a configuration. A quaternion ball's rotation is read back with
+    /// its range of motion ([`AstronautJoint::readback`]), so yaw beyond 90 deg reads as itself.
     pub fn angles_from_q(&self, q: &DVector<f64>) -> DVector<f64> {
         let mut out = DVector::zeros(self.n_angles());
         for j in &self.joints {
@@ -511,10 +524,10 @@ impl Astronaut {
                     }
                 }
                 (AnatomicalJointKind::Ball, BallJoints::Quaternion) => {
-                    let (r, y, p) = ryp_angles(&quat_to_matrix(&qs[..4]));
-                    out[j.idx_angle] = r;
-                    out[j.idx_angle + 1] = y;
-                    out[j.idx_angle + 2] = p;
+                    let a = j.readback.angles(&quat_to_matrix(&qs[..4]));
+                    for (k, x) in a.iter().enumerate() {
+                        out[j.idx_angle + k] = *x;
+                    }
                 }
             }
         }
@@ -600,6 +613,35 @@ impl Astronaut {
             }
         }
         out
+    }
+
+    /// Forward dynamics ([`multibody::aba::try_aba`]) of the astronaut model: joint accelerations
+    /// at `(q, v)` under `tau` and `f_ext`. An Euler-chain ball within
+    /// [`EULER_CHAIN_MIN_COS_YAW`] of yaw = +-90 deg is an error naming the joint
+    /// ([`AstronautError::GimbalLock`]), as is any other singular joint inertia; never a panic.
+    pub fn forward_dynamics<'w>(
+        &self,
+        ws: &'w mut Workspace,
+        q: &DVector<f64>,
+        v: &DVector<f64>,
+        tau: &DVector<f64>,
+        f_ext: Option<&[multibody::SpatialForce]>,
+    ) -> Result<&'w DVector<f64>, AstronautError> {
+        if self.ball_joints == BallJoints::EulerChain {
+            for j in &self.joints {
+                if j.kind != AnatomicalJointKind::Ball {
+                    continue;
+                }
+                let yaw = q[j.idx_q + 1];
+                if yaw.cos().abs() < EULER_CHAIN_MIN_COS_YAW {
+                    return Err(AstronautError::GimbalLock {
+                        joint: j.name.clone(),
+                        yaw_deg: yaw.to_degrees(),
+                    });
+                }
+            }
+        }
+        Ok(multibody::aba::try_aba(&self.model, ws, q, v, tau, f_ext)?)
     }
 
     /// Shoulder midpoint in world coordinates (m), from the placements of the last kinematics call.

@@ -36,10 +36,28 @@ pub fn static_torques(s: &Scenario, traj: &Trajectory) -> Result<inverse_dynamic
     Ok(id.run(&motion, inverse_dynamics::Mode::Clamped)?)
 }
 
-/// Runs the inverse-dynamics pass on `traj` (the total and its static part), puts the torques
-/// into `series` and returns `torques.csv` (one place for every engine and coupling).
+/// The inertial part of the joint torques along `traj`: the same motion with no palm loads. The
+/// leg loop's resolution is linear in the open-tree torques, so static + inertial = total to
+/// round-off.
+pub fn inertial_torques(
+    s: &Scenario,
+    traj: &Trajectory,
+) -> Result<inverse_dynamics::TorqueHistory> {
+    let mut id = inverse_dynamics::InverseDynamics::new(s, astronaut::BallJoints::EulerChain)?;
+    let mut motion = inverse_dynamics::motion_from_trajectory(traj);
+    motion.palm_loads = None;
+    Ok(id.run(&motion, inverse_dynamics::Mode::Clamped)?)
+}
+
+/// Runs the inverse-dynamics pass on `traj` (the total, its static and its inertial part), puts
+/// the torques into `series` and returns `torques.csv`: the total and the boot wrenches, then the
+/// `static.<dof>` and `inertial.<dof>` columns (one place for every engine and coupling).
 pub fn attach_torques(s: &Scenario, traj: &Trajectory, series: &mut RunSeries) -> Result<String> {
-    let (torques_csv, history) = inverse_dynamics_pass(s, traj)?;
+    let (_, history) = inverse_dynamics_pass(s, traj)?;
+    let stat = static_torques(s, traj)?;
+    let inertial = inertial_torques(s, traj)?;
+    let mut csv = Vec::new();
+    history.write_csv_with_parts(&[("static", &stat), ("inertial", &inertial)], &mut csv)?;
     let rows = |h: &inverse_dynamics::TorqueHistory| -> Vec<Vec<f64>> {
         h.samples
             .iter()
@@ -48,9 +66,9 @@ pub fn attach_torques(s: &Scenario, traj: &Trajectory, series: &mut RunSeries) -
     };
     series.torque_dof_names = history.dof_names.clone();
     series.torques = rows(&history);
-    series.torques_static = rows(&static_torques(s, traj)?);
+    series.torques_static = rows(&stat);
     series.torque_method = TORQUE_METHOD.into();
-    Ok(torques_csv)
+    Ok(String::from_utf8(csv)?)
 }
 
 /// The inverse-dynamics pass on both trajectories, peaks per joint ([`report::peak_per_joint`]).

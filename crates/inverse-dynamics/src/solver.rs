@@ -206,6 +206,29 @@ impl TorqueHistory {
     /// `right_boot.mx, my, mz, fx, fy, fz`, `left_boot.*` (world axes; N m about each ankle centre, N).
     /// Shortest round-trip number formatting.
     pub fn write_csv(&self, out: impl std::io::Write) -> std::io::Result<()> {
+        self.write_csv_with_parts(&[], out)
+    }
+
+    /// [`Self::write_csv`], then for each `(prefix, part)` of `parts` the columns `<prefix>.<dof>`
+    /// (N m) of that history (`torques.csv`: `static` and `inertial`). Every part must have this
+    /// history's sample times.
+    pub fn write_csv_with_parts(
+        &self,
+        parts: &[(&str, &TorqueHistory)],
+        out: impl std::io::Write,
+    ) -> std::io::Result<()> {
+        for (prefix, p) in parts {
+            let same_times = p.samples.len() == self.samples.len()
+                && p.samples.iter().zip(&self.samples).all(|(a, b)| a.t == b.t);
+            if !same_times || p.dof_names != self.dof_names {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidInput,
+                    format!(
+                        "torque part `{prefix}`: not sampled like the total (times or dof differ)"
+                    ),
+                ));
+            }
+        }
         let mut header = vec!["t".to_string()];
         header.extend(self.dof_names.iter().map(|d| format!("tau.{d}")));
         for b in ["right_boot", "left_boot"] {
@@ -213,13 +236,19 @@ impl TorqueHistory {
                 header.push(format!("{b}.{c}"));
             }
         }
+        for (prefix, _) in parts {
+            header.extend(self.dof_names.iter().map(|d| format!("{prefix}.{d}")));
+        }
         let mut csv = csv::Writer::from_writer(out);
         csv.write_record(&header).map_err(std::io::Error::from)?;
-        for s in &self.samples {
+        for (k, s) in self.samples.iter().enumerate() {
             let mut row = vec![format!("{:?}", s.t)];
             row.extend(s.tau.iter().map(|x| format!("{x:?}")));
             for w in [&s.right_boot, &s.left_boot] {
                 row.extend(w.to_vector().iter().map(|x| format!("{x:?}")));
+            }
+            for (_, p) in parts {
+                row.extend(p.samples[k].tau.iter().map(|x| format!("{x:?}")));
             }
             csv.write_record(&row).map_err(std::io::Error::from)?;
         }

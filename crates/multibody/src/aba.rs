@@ -16,7 +16,7 @@ use nalgebra::{DVector, Matrix3, Matrix6, Matrix6x3, Vector3, Vector6};
 ///
 /// # Panics
 /// If a joint's articulated inertia `Sᵀ I^A S` is singular (a massless subtree or an Euler chain at
-/// gimbal lock, yaw = +-90 deg).
+/// gimbal lock, yaw = +-90 deg); [`try_aba`] returns that as an error instead.
 pub fn aba<'w>(
     model: &Model,
     ws: &'w mut Workspace,
@@ -25,6 +25,46 @@ pub fn aba<'w>(
     tau: &DVector<f64>,
     f_ext: Option<&[SpatialForce]>,
 ) -> &'w DVector<f64> {
+    match try_aba(model, ws, q, v, tau, f_ext) {
+        Ok(ddq) => ddq,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// A revolute joint's articulated inertia `Sᵀ I^A S` at or below this fraction of the largest entry
+/// of `I^A`'s rotational block is singular: a subtree that can turn about the axis is never that
+/// thin, while an Euler chain at gimbal lock leaves only round-off (an STS-49 wrist at yaw = 90
+/// deg: 1e34 rad/s^2 of acceleration from O(1) N m torques).
+pub const MIN_RELATIVE_JOINT_INERTIA: f64 = 1e-12;
+
+/// Why [`try_aba`] has no acceleration to give.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum AbaError {
+    /// The articulated inertia `Sᵀ I^A S` of a joint is singular: the mass matrix is, so the
+    /// accelerations are not determined (a massless subtree, or an Euler chain at gimbal lock).
+    #[error(
+        "ABA: singular joint inertia at body `{body}` (the mass matrix is singular: a massless \
+         subtree, or an Euler chain at gimbal lock, yaw = +-90 deg)"
+    )]
+    SingularJointInertia {
+        /// The body whose joint it is.
+        body: String,
+    },
+}
+
+/// [`aba`] that reports a singular joint inertia as an error rather than panicking (slice lengths
+/// are still asserted: they are the caller's invariant).
+pub fn try_aba<'w>(
+    model: &Model,
+    ws: &'w mut Workspace,
+    q: &DVector<f64>,
+    v: &DVector<f64>,
+    tau: &DVector<f64>,
+    f_ext: Option<&[SpatialForce]>,
+) -> Result<&'w DVector<f64>, AbaError> {
+    let singular = |body: &str| AbaError::SingularJointInertia {
+        body: body.to_string(),
+    };
     forward_kinematics(model, ws, q);
     assert_eq!(
         v.len(),
@@ -76,7 +116,12 @@ pub fn aba<'w>(
             JointModel::Revolute { axis } => {
                 let u: Vector6<f64> = ia.fixed_columns::<3>(0) * axis;
                 let d = axis.dot(&u.fixed_rows::<3>(0));
-                assert!(d > 0.0, "ABA: singular joint inertia at body `{}`", b.name);
+                // Relative to the articulated inertia's rotational block: an Euler chain at
+                // gimbal lock leaves round-off (~1e-17 of it) rather than an exact zero here.
+                let scale = ia.fixed_view::<3, 3>(0, 0).amax();
+                if !(d > MIN_RELATIVE_JOINT_INERTIA * scale) {
+                    return Err(singular(&b.name));
+                }
                 let d_inv = 1.0 / d;
                 let uu = tau[iv] - axis.dot(&pa.fixed_rows::<3>(0));
                 ws.u_mat[i].set_column(0, &u);
@@ -100,9 +145,7 @@ pub fn aba<'w>(
                     let d: Matrix3<f64> = u.fixed_rows::<3>(0).into_owned();
                     (u, d, tau_j - pa.fixed_rows::<3>(0))
                 };
-                let d_inv = d
-                    .try_inverse()
-                    .unwrap_or_else(|| panic!("ABA: singular joint inertia at body `{}`", b.name));
+                let d_inv = d.try_inverse().ok_or_else(|| singular(&b.name))?;
                 ws.u_mat[i].fixed_columns_mut::<3>(0).copy_from(&u);
                 ws.d_inv[i].fixed_view_mut::<3, 3>(0, 0).copy_from(&d_inv);
                 ws.u_vec[i].fixed_rows_mut::<3>(0).copy_from(&uu);
@@ -113,7 +156,7 @@ pub fn aba<'w>(
             }
             JointModel::Free => {
                 // S = 1: U = D = I^A, nothing is left to pass on (I^a = 0, p^a = p^A + u).
-                let d_inv = invert_spd(ia, 6, &b.name);
+                let d_inv = invert_spd(ia, 6).ok_or_else(|| singular(&b.name))?;
                 let uu = Vector6::from_fn(|r, _| tau[iv + r]) - pa;
                 ws.u_mat[i] = *ia;
                 ws.d_inv[i] = d_inv;
@@ -160,40 +203,29 @@ pub fn aba<'w>(
         };
         ws.acceleration[i] = acc;
     }
-    &ws.ddq
+    Ok(&ws.ddq)
 }
 
-/// Inverse of the symmetric positive definite top-left `nv x nv` block of `d`.
-fn invert_spd(d: &Matrix6<f64>, nv: usize, body: &str) -> Matrix6<f64> {
+/// Inverse of the symmetric positive definite top-left `nv x nv` block of `d`; `None` if singular.
+fn invert_spd(d: &Matrix6<f64>, nv: usize) -> Option<Matrix6<f64>> {
     let mut out = Matrix6::zeros();
     match nv {
         1 => {
-            assert!(
-                d[(0, 0)] > 0.0,
-                "ABA: singular joint inertia at body `{body}`"
-            );
+            if !(d[(0, 0)] > 0.0) {
+                return None;
+            }
             out[(0, 0)] = 1.0 / d[(0, 0)];
         }
         3 => {
             let m: Matrix3<f64> = d.fixed_view::<3, 3>(0, 0).into_owned();
-            let inv = m
-                .try_inverse()
-                .unwrap_or_else(|| panic!("ABA: singular joint inertia at body `{body}`"));
-            out.fixed_view_mut::<3, 3>(0, 0).copy_from(&inv);
+            out.fixed_view_mut::<3, 3>(0, 0)
+                .copy_from(&m.try_inverse()?);
         }
-        6 => {
-            out = d
-                .cholesky()
-                .unwrap_or_else(|| panic!("ABA: singular joint inertia at body `{body}`"))
-                .inverse();
-        }
+        6 => out = d.cholesky()?.inverse(),
         _ => {
             let m = d.view((0, 0), (nv, nv)).into_owned();
-            let inv = m
-                .try_inverse()
-                .unwrap_or_else(|| panic!("ABA: singular joint inertia at body `{body}`"));
-            out.view_mut((0, 0), (nv, nv)).copy_from(&inv);
+            out.view_mut((0, 0), (nv, nv)).copy_from(&m.try_inverse()?);
         }
     }
-    out
+    Some(out)
 }

@@ -66,6 +66,9 @@ pub struct RigJoint {
     pub anat_offset: usize,
     /// Tree body (tree child) whose frame is the anatomical child's or parent's frame.
     pub tree_child_body: RigidBodyHandle,
+    /// How a spherical ball's rotation is read back as angles (its range of motion and bias,
+    /// [`scenario::BallReadback`]: yaw beyond 90 deg reads as itself).
+    pub readback: scenario::BallReadback,
 }
 
 /// The built astronaut: body handles and the map between tree and anatomical coordinates.
@@ -109,15 +112,11 @@ pub fn anatomical_rotation(kind: JointKind, angles: &[f64]) -> Rotation3<f64> {
     }
 }
 
-/// Angles `(roll, yaw, pitch)` with `R = Rx(roll) Ry(yaw) Rz(pitch)` (yaw in [-pi/2, pi/2]).
+/// The principal angles `(roll, yaw, pitch)` with `R = Rx(roll) Ry(yaw) Rz(pitch)` (yaw in
+/// [-pi/2, pi/2]; [`scenario::ryp_principal`]). Joint angles are read back with the joint's range
+/// of motion instead ([`RigJoint::readback`]).
 pub fn xyz_euler(r: &Rotation3<f64>) -> [f64; 3] {
-    let m = r.matrix();
-    // R = Rx(a) Ry(b) Rz(c): m02 = sin b, m12 = -sin a cos b, m22 = cos a cos b,
-    // m01 = -cos b sin c, m00 = cos b cos c.
-    let yaw = m[(0, 2)].clamp(-1.0, 1.0).asin();
-    let roll = (-m[(1, 2)]).atan2(m[(2, 2)]);
-    let pitch = (-m[(0, 1)]).atan2(m[(0, 0)]);
-    [roll, yaw, pitch]
+    scenario::ryp_principal(r.matrix())
 }
 
 /// Tree axes and signs of a joint's tree coordinates relative to the anatomical ones:
@@ -235,6 +234,7 @@ impl Rig {
                 links: Vec::new(),
                 anat_offset: astronaut.dof_offset(joint_idx),
                 tree_child_body: c_body,
+                readback: j.ball_readback(),
             })
         };
 
@@ -377,7 +377,8 @@ impl Rig {
                 let link = mb.link(rj.links[0]).expect("link");
                 let r = Rotation3::from(crate::convert::rot_from_rapier(link.joint.joint_rot()));
                 let r_anat = if rj.inverted { r.transpose() } else { r };
-                q[rj.anat_offset..rj.anat_offset + 3].copy_from_slice(&xyz_euler(&r_anat));
+                q[rj.anat_offset..rj.anat_offset + 3]
+                    .copy_from_slice(&rj.readback.angles(r_anat.matrix()));
             } else {
                 let (_, perm, sign) = tree_layout(rj.kind, rj.inverted);
                 for (i, link) in rj.links.iter().enumerate() {

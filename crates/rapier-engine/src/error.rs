@@ -36,6 +36,9 @@ pub enum EngineError {
         /// The size it gives and the limit.
         problem: String,
     },
+    /// The scenario asks for what this coupling does not do ([`scenario::Scenario::unsupported_in`]).
+    #[error("{0}")]
+    Unsupported(String),
     /// Bad engine options.
     #[error("option `{option}`: {problem}")]
     Option {

@@ -357,6 +357,9 @@ fn new_world(options: &RapierOptions) -> PhysicsWorld {
 /// Runs the scenario on rapier with `options`.
 pub fn run(scenario: &Scenario, options: &RapierOptions) -> Result<RapierRun, EngineError> {
     options.validate()?;
+    if let Some(why) = scenario.unsupported_in(options.coupling) {
+        return Err(EngineError::Unsupported(why));
+    }
     let assembly = match options.coupling {
         Coupling::Kinematic => Assembly::SpringEnergy,
         Coupling::Dynamic => Assembly::MinimumNorm,

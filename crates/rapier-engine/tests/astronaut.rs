@@ -109,3 +109,44 @@ fn chain_and_spherical_place_every_segment_identically() {
     }
     let _ = Vector3::<f64>::zeros();
 }
+
+/// A ball joint past 90 deg of yaw: the right wrist at (10, 100, 20) deg (23 deg past its yaw
+/// stop) reads back as itself in both ball models (the principal triple would be
+/// (-170, 80, -160) deg), so eqs. 6-7 on the read angles are the analytic torques, stop included.
+/// In the chain model the read angles are the coordinates the joint springs act on.
+#[test]
+fn a_wrist_past_90_deg_of_yaw_reads_back_and_gets_the_analytic_eq_6_7_torques() {
+    let s = scenario();
+    let a = &s.astronaut;
+    let ji = a.joint_index("r_wrist").unwrap();
+    let (off, j) = (a.dof_offset(ji), &a.joints[ji]);
+    let x = [10f64.to_radians(), 100f64.to_radians(), 20f64.to_radians()];
+    assert!(x[1] > j.limits[1].1, "yaw is past the stop");
+    let mut q = a.initial_coordinates();
+    q[off..off + 3].copy_from_slice(&x);
+    for model in [BallJointModel::RevoluteChain, BallJointModel::Spherical] {
+        let (rig, _b, mbj) = build(model, &q);
+        let back = rig.anatomical_angles(rig.multibody(&mbj));
+        for k in 0..3 {
+            assert!(
+                (back[off + k] - x[k]).abs() < TOL_KINEMATICS,
+                "{model:?}: {:?}",
+                &back[off..off + 3]
+            );
+        }
+        let rates = vec![0.0; back.len()];
+        let mut tau = vec![0.0; back.len()];
+        task_physics::passive_torques(a, &back, &rates, &mut tau);
+        for k in 0..3 {
+            let (lo, hi) = j.limits[k];
+            let stop = -a.k_stop * (x[k] - x[k].clamp(lo, hi));
+            let expected = -j.stiffness * (x[k] - j.bias[k]) + stop;
+            assert!(
+                (tau[off + k] - expected).abs() < 1e-9 * expected.abs().max(1.0),
+                "{model:?} dof {k}: {} vs {expected}",
+                tau[off + k]
+            );
+        }
+        assert!(tau[off + 1].abs() > 100.0, "the yaw stop engages");
+    }
+}

@@ -145,6 +145,10 @@ pub enum DynamicError {
         /// The constrained system's error that produced it, if any.
         cause: Option<ConstraintError>,
     },
+    /// The scenario asks for what the dynamic coupling does not do
+    /// ([`Scenario::unsupported_in`]).
+    #[error("{0}")]
+    Unsupported(String),
     /// An option is out of range.
     #[error("dynamic option `{name}` = {value}: {problem}")]
     BadOption {
@@ -184,6 +188,9 @@ pub struct DynamicRun {
 /// Runs the dynamic coupling of `scn` with `opts`.
 pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, DynamicError> {
     check_options(opts)?;
+    if let Some(why) = scn.unsupported_in(scenario::Coupling::Dynamic) {
+        return Err(DynamicError::Unsupported(why));
+    }
     let astro = Astronaut::from_scenario(scn, BallJoints::Quaternion, true)?;
     let init = setup::initial_state(scn, &astro)?;
     let forcing = Sts49Forcing::new(scn, &astro)?;

@@ -106,15 +106,10 @@ pub fn normalize_quaternion(y: &mut [f64]) -> bool {
     }
 }
 
-/// Roll, yaw, pitch (rad) of a rotation `R = Rx(roll) Ry(yaw) Rz(pitch)` (docs/model.md, "Frames").
-///
-/// With `R = Rx(a) Ry(b) Rz(c)`: `R[0][2] = sin b`, `R[1][2] = -sin a cos b`, `R[2][2] = cos a cos b`,
-/// `R[0][1] = -cos b sin c`, `R[0][0] = cos b cos c`.
+/// Roll, yaw, pitch (rad) of a rotation `R = Rx(roll) Ry(yaw) Rz(pitch)` (docs/model.md, "Frames"):
+/// the principal triple, yaw in [-pi/2, pi/2] ([`scenario::ryp_principal`]), for the free bodies'
+/// attitudes. Joint angles are read back with the joint's range of motion
+/// ([`scenario::BallReadback`]).
 pub fn roll_yaw_pitch(r: &UnitQuaternion<f64>) -> Vector3<f64> {
-    let m = r.to_rotation_matrix();
-    let m = m.matrix();
-    let yaw = m[(0, 2)].clamp(-1.0, 1.0).asin();
-    let roll = (-m[(1, 2)]).atan2(m[(2, 2)]);
-    let pitch = (-m[(0, 1)]).atan2(m[(0, 0)]);
-    Vector3::new(roll, yaw, pitch)
+    Vector3::from(scenario::ryp_principal(r.to_rotation_matrix().matrix()))
 }

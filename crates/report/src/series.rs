@@ -138,15 +138,10 @@ impl RunSeries {
     }
 }
 
-/// Roll, yaw, pitch (rad) of `R = Rx(roll) Ry(yaw) Rz(pitch)`.
+/// Roll, yaw, pitch (rad) of `R = Rx(roll) Ry(yaw) Rz(pitch)`, the principal triple (the bar's
+/// attitude relative to its start).
 fn ryp(q: &nalgebra::UnitQuaternion<f64>) -> [f64; 3] {
-    let m = q.to_rotation_matrix();
-    let m = m.matrix();
-    [
-        (-m[(1, 2)]).atan2(m[(2, 2)]),
-        m[(0, 2)].clamp(-1.0, 1.0).asin(),
-        (-m[(0, 1)]).atan2(m[(0, 0)]),
-    ]
+    scenario::ryp_principal(q.to_rotation_matrix().matrix())
 }
 
 fn range(v: impl Iterator<Item = f64>) -> [f64; 2] {

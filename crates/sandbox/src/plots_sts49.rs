@@ -17,8 +17,21 @@ fn line(label: &str, x: &[f64], y: Vec<f64>) -> Series {
     }
 }
 
-/// Writes every figure into `dir` as SVG and PNG.
-pub fn write_all(r: &RunSeries, extra: &ExtraSeries, dir: &Path) -> Result<()> {
+/// The `published.json` entries of the paper's settled Fig. 3 angles, with their plot labels.
+const SETTLED: [(&str, &str); 3] = [
+    ("paper: shoulder", "shoulder Z-axis rotation, settled"),
+    ("paper: elbow", "elbow Z-axis rotation, settled"),
+    ("paper: wrist", "wrist Z-axis rotation, settled"),
+];
+
+/// Writes every figure into `dir` as SVG and PNG; Fig. 3 shows the paper's settled angles from
+/// `published`.
+pub fn write_all(
+    r: &RunSeries,
+    extra: &ExtraSeries,
+    published: &report::Published,
+    dir: &Path,
+) -> Result<()> {
     let t = &r.t;
     let title = |what: &str| {
         format!(
@@ -77,16 +90,13 @@ pub fn write_all(r: &RunSeries, extra: &ExtraSeries, dir: &Path) -> Result<()> {
                 series.push(line(label, t, y));
             }
         }
-        // The paper's settled values (Results: "stabilize around 80, 10, and -10 deg"), as flat
-        // lines over the last second for comparison.
+        // The paper's settled values (Results: "stabilize around 80, 10, and -10 deg", in
+        // published.json), as flat lines over the last second for comparison.
         if let (Some(&t0), Some(&t1)) = (t.first(), t.last()) {
             let from = (t1 - 1.0).max(t0);
-            for (label, deg) in [
-                ("paper: shoulder 80", 80.0),
-                ("paper: elbow 10", 10.0),
-                ("paper: wrist -10", -10.0),
-            ] {
-                series.push(line(label, &[from, t1], vec![deg, deg]));
+            for (label, quantity) in SETTLED {
+                let deg = published.number(quantity)?;
+                series.push(line(&format!("{label} {deg}"), &[from, t1], vec![deg, deg]));
             }
         }
         let fig3 = Figure {

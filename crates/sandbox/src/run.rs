@@ -196,7 +196,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
     if !args.no_plots {
-        crate::plots_sts49::write_all(&engine_run.series, &engine_run.extra_plots, out.path())?;
+        crate::plots_sts49::write_all(
+            &engine_run.series,
+            &engine_run.extra_plots,
+            &published,
+            out.path(),
+        )?;
     }
     let _ = writeln!(text);
     let _ = writeln!(

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod angles;
 pub mod dupkeys;
 pub mod edit;
 mod error;
@@ -7,6 +8,7 @@ mod model;
 pub mod raw;
 pub mod validate;
 
+pub use angles::{ryp_matrix, ryp_principal, BallReadback};
 pub use edit::{
     apply_overrides, bare_numbers, get_value, quantities, set_value, to_canonical_text, QuantityRow,
 };
@@ -46,6 +48,22 @@ impl Scenario {
             message: e.to_string(),
         })?;
         validate::validate(&raw, origin)
+    }
+
+    /// Why this scenario cannot run in `coupling`, naming the field, or `None`. The one case:
+    /// `sim.on_capture_loss = "continue"` is supported in the kinematic coupling only; the dynamic
+    /// coupling stops at a capture loss (docs/model.md, "Capture loss"). The file's own
+    /// `sim.coupling` is checked when it is validated; engines check the coupling they are asked
+    /// to run, which the command line may choose.
+    pub fn unsupported_in(&self, coupling: Coupling) -> Option<String> {
+        (coupling == Coupling::Dynamic && self.sim.on_capture_loss == OnCaptureLoss::Continue).then(
+            || {
+                "sim.on_capture_loss = \"continue\": supported in the kinematic coupling only; the \
+                 dynamic coupling stops at a capture loss (set it to \"stop\" or run the kinematic \
+                 coupling)"
+                    .to_string()
+            },
+        )
     }
 }
 

@@ -479,6 +479,14 @@ fn sim(cx: &Ctx, s: &RawSim, tau: f64) -> Result<Sim, ScenarioError> {
             _ => OnCaptureLoss::Continue,
         },
     };
+    if coupling == Coupling::Dynamic && on_capture_loss == OnCaptureLoss::Continue {
+        return Err(cx.value_err(
+            "sim.on_capture_loss",
+            "\"continue\"".into(),
+            "is supported in the kinematic coupling only (sim.coupling is \"dynamic\"): the \
+             dynamic coupling stops at a capture loss",
+        ));
+    }
     Ok(Sim {
         duration,
         output_interval,

@@ -3,7 +3,7 @@
 //! (eqs. 4-5).
 
 use super::DynamicError;
-use ::astronaut::{ryp_angles, ryp_rate_matrix, AnatomicalJointKind, Astronaut};
+use ::astronaut::{ryp_rate_matrix, AnatomicalJointKind, Astronaut};
 use multibody::constraint::Forcing;
 use multibody::joint::{quat_from_slice, quat_to_matrix};
 use multibody::kinematics::{frame_placement, frame_velocity_world_aligned};
@@ -31,6 +31,8 @@ struct JointMap {
     idx_q: usize,
     idx_v: usize,
     idx_angle: usize,
+    /// A ball's read-back against its range of motion (yaw beyond 90 deg reads as itself).
+    readback: scenario::BallReadback,
 }
 
 /// The STS-49 forcing (see the module docs of `dynamic`).
@@ -62,6 +64,7 @@ impl<'s> Sts49Forcing<'s> {
                 idx_q: j.idx_q,
                 idx_v: j.idx_v,
                 idx_angle: j.idx_angle,
+                readback: j.readback,
             })
             .collect();
         let n = astro.n_angles();
@@ -86,9 +89,10 @@ impl<'s> Sts49Forcing<'s> {
     fn read_angles(&mut self, q: &[f64], v: &[f64]) {
         for (k, j) in self.joints.iter().enumerate() {
             if j.ball {
-                let (r, y, p) = ryp_angles(&quat_to_matrix(&q[j.idx_q..j.idx_q + 4]));
-                // Singular only at yaw = +-90 deg (never reached by this posture); NaN then stops
-                // the integration with a clear time.
+                let [r, y, p] = j.readback.angles(&quat_to_matrix(&q[j.idx_q..j.idx_q + 4]));
+                // Singular only at yaw = +-90 deg exactly, where the Euler-angle law itself is
+                // (the rates of roll and pitch are not defined there); NaN then stops the
+                // integration with a clear time.
                 let e_inv = ryp_rate_matrix(r, y, p)
                     .try_inverse()
                     .unwrap_or(Matrix3::from_element(f64::NAN));

@@ -273,3 +273,75 @@ fn bad_options_name_the_field() {
         "dynamic option `rk4_dt` = 0: must be finite and > 0"
     );
 }
+
+/// Eqs. 6-7 on a ball joint past 90 deg of yaw: the right wrist at (10, 100, 20) deg, 23 deg past
+/// its 77 deg yaw stop, moving at (0.1, -0.2, 0.3) rad/s. The forcing's generalised torques on the
+/// wrist's angular velocity are `E^-T` times the analytic angle torques, stop included (the
+/// principal read-back, (-170, 80, -160) deg, gives torques tens of N m away).
+#[test]
+fn ball_joint_torques_past_90_deg_of_yaw_are_the_analytic_eq_6_7() {
+    // Round-off of the read-back and of E^-T at cos(yaw) = -0.17 on torques of ~100 N m.
+    const TOL_TORQUE: f64 = 1e-9;
+    let scn = scenario();
+    let astro = Astronaut::from_scenario(&scn, BallJoints::Quaternion, true).unwrap();
+    let model = &astro.model;
+    let ji = astro
+        .joints
+        .iter()
+        .position(|j| j.name == "r_wrist")
+        .unwrap();
+    let (wrist, spec) = (&astro.joints[ji], &scn.astronaut.joints[ji]);
+    let x = [10f64.to_radians(), 100f64.to_radians(), 20f64.to_radians()];
+    let rate = [0.1, -0.2, 0.3];
+    assert!(x[1] > spec.limits[1].1, "yaw is past the stop");
+    let mut angles = astro.initial_angles();
+    let mut rates = DVector::zeros(angles.len());
+    for k in 0..3 {
+        angles[wrist.idx_angle + k] = x[k];
+        rates[wrist.idx_angle + k] = rate[k];
+    }
+    let q = astro.q_from_angles(&angles);
+    let v = astro.v_from_angle_rates(&angles, &rates);
+    let back = astro.angles_from_q(&q);
+    for k in 0..3 {
+        assert!((back[wrist.idx_angle + k] - x[k]).abs() < 1e-12, "{back:?}");
+    }
+    let mut ws = Workspace::new(model);
+    forward_kinematics_velocity(model, &mut ws, &q, &v);
+    let mut forcing = Sts49Forcing::new(&scn, &astro).unwrap();
+    let mut tau = DVector::zeros(model.nv);
+    let mut f_ext = vec![SpatialForce::zero(); model.n_bodies()];
+    forcing.apply(0.0, model, &ws, &q, &v, &mut tau, &mut f_ext);
+    // Eq. 6 always, eq. 7 past a limit, written out.
+    let analytic = |x: [f64; 3]| -> Vector3<f64> {
+        Vector3::from_fn(|k, _| {
+            let (lo, hi) = spec.limits[k];
+            let stop = if x[k] > hi {
+                -scn.astronaut.k_stop * (x[k] - hi)
+            } else if x[k] < lo {
+                -scn.astronaut.k_stop * (x[k] - lo)
+            } else {
+                0.0
+            };
+            -spec.stiffness * (x[k] - spec.bias[k]) - spec.damping * rate[k] + stop
+        })
+    };
+    let e_inv_t = |x: [f64; 3]| {
+        ::astronaut::ryp_rate_matrix(x[0], x[1], x[2])
+            .try_inverse()
+            .unwrap()
+            .transpose()
+    };
+    let expected = e_inv_t(x) * analytic(x);
+    let got = Vector3::new(tau[wrist.idx_v], tau[wrist.idx_v + 1], tau[wrist.idx_v + 2]);
+    let scale = expected.amax();
+    assert!(scale > 100.0, "the stop is loaded: {expected}");
+    assert!(
+        (got - expected).amax() < TOL_TORQUE * scale,
+        "{got} vs {expected}"
+    );
+    // The principal triple (yaw 80 deg, inside the range, roll 170 deg past its stop) is
+    // another torque altogether.
+    let p = scenario::ryp_principal(&::astronaut::ryp_matrix(x[0], x[1], x[2]));
+    assert!((e_inv_t(p) * analytic(p) - expected).amax() > 10.0);
+}
