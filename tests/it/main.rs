@@ -1,6 +1,7 @@
 //! Workspace integration tests: one binary, one module per concern.
 mod architecture;
 mod capture;
+mod mjcf_scene;
 mod rapier;
 mod scenario;
 mod sts49_reference;

@@ -38,7 +38,7 @@
                 <joint name="r_ankle.roll" type="hinge" pos="0 0 0" axis="1.0 0.0 0.0"/>
                 <joint name="r_ankle.yaw" type="hinge" pos="0 0 0" axis="0.0 1.0 0.0"/>
                 <joint name="r_ankle.pitch" type="hinge" pos="0 0 0" axis="0.0 0.0 1.0"/>
-                <inertial pos="0.0 0.0 0.0" mass="0.01" diaginertia="1e-5 1e-5 1e-5"/>
+                <inertial pos="0.054 -0.035 0.0" mass="1.17" diaginertia="0.0012 0.0047 0.0051"/>
                 <site name="right_boot" pos="0.0 0.0 0.0" size="0.02"/>
               </body>
             </body>

@@ -15,8 +15,8 @@ forces), CRBA, ABA, palm placements and palm Jacobians at seeded random states t
 - free bodies: v_rust = (angular, linear) body twist, v_pin = (linear, angular).
 With v_pin = T v_rust: tau_rust = T^T tau_pin, M_rust = T^T M_pin T, ddq_rust = T^-1 ddq_pin, J_rust = J_pin T.
 
-The right foot carries the Rust model's documented regularisation inertia (10 g, 1e-5 kg m^2 isotropic
-at the right ankle centre; see `default_right_foot_inertia`).
+The right foot is the asset's `mass_properties.foot` and `anthropometry.foot_com` (an estimate from de
+Leva 1996; frame at the right ankle centre).
 
 Run from the repository root:  python3 crates/astronaut/golden/make_golden.py
 """
@@ -85,6 +85,8 @@ def load_geometry():
         "r_wrist": ("r_forearm", "r_hand", down(an["forearm_length"])),
     }
     palm = down(an["hand_length"])
+    m, i = row("foot")
+    seg["r_foot"] = (m, np.array(an["foot_com"]), i)
     free = {
         "satellite": (val(d["satellite"]["mass"]), np.diag(val(d["satellite"]["principal_inertia"]))),
         "bar": (val(d["bar"]["mass"]), np.diag(val(d["bar"]["principal_inertia"]))),
@@ -159,7 +161,7 @@ class Builder:
             parent = self.seg_joint[prox]
             c = centre - self.seg_tree_origin[prox]
             if dist is None:
-                inertia = pin.Inertia(0.01, np.zeros(3), np.eye(3) * 1e-5)
+                inertia = inertia_of("r_foot", np.zeros(3))
                 jid = self.add_anatomical(name, parent, c, False, inertia, "r_foot")
                 self.model.addFrame(pin.Frame("right_boot", jid, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
             else:

@@ -3,8 +3,7 @@
 
 use crate::error::AstronautError;
 use crate::tree::{
-    default_right_foot_inertia, AnatomicalJointKind, Astronaut, AstronautSpec, BallJoints,
-    FreeBodySpec, JointSpec, SegmentSpec,
+    AnatomicalJointKind, Astronaut, AstronautSpec, BallJoints, FreeBodySpec, JointSpec, SegmentSpec,
 };
 use multibody::SpatialInertia;
 use nalgebra::Vector3;
@@ -66,7 +65,11 @@ pub fn spec_from_scenario(scn: &scenario::Scenario, free_bodies: bool) -> Astron
         joints,
         palms,
         free_bodies,
-        right_foot_inertia: default_right_foot_inertia(),
+        right_foot_inertia: SpatialInertia::new(
+            a.right_foot.mass,
+            a.right_foot.com,
+            a.right_foot.inertia,
+        ),
     }
 }
 

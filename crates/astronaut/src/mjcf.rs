@@ -8,7 +8,7 @@
 //! (orbit). Geoms are visual capsules only (no contacts, no mass: `inertiafromgeom="false"`).
 
 use crate::error::AstronautError;
-use crate::tree::{AnatomicalJointKind, Astronaut, BallJoints};
+use crate::tree::{AnatomicalJointKind, Astronaut, AstronautJoint, BallJoints};
 use std::fmt::Write;
 
 /// Write the astronaut's MJCF. `astronaut` must be built with quaternion balls and without free bodies
@@ -52,7 +52,16 @@ pub fn astronaut_mjcf(astronaut: &Astronaut) -> Result<String, AstronautError> {
     let mut joint_order: Vec<String> = Vec::new();
     let mut qpos0: Vec<f64> = Vec::new();
     for &c in &children[0] {
-        write_body(astronaut, &children, c, 2, w, &mut joint_order, &mut qpos0)?;
+        write_body(
+            astronaut,
+            &children,
+            c,
+            2,
+            w,
+            &mut joint_order,
+            &mut qpos0,
+            &|_, _| String::new(),
+        )?;
     }
     let _ = writeln!(w, "  </worldbody>");
     let _ = writeln!(w, "  <keyframe>");
@@ -63,7 +72,7 @@ pub fn astronaut_mjcf(astronaut: &Astronaut) -> Result<String, AstronautError> {
     Ok(out)
 }
 
-fn fmt(x: f64) -> String {
+pub(crate) fn fmt(x: f64) -> String {
     // Shortest round-trip representation: the file reproduces our f64 values exactly.
     let s = format!("{x:?}");
     if s == "-0.0" {
@@ -73,11 +82,15 @@ fn fmt(x: f64) -> String {
     }
 }
 
-fn v3(v: &nalgebra::Vector3<f64>) -> String {
+pub(crate) fn v3(v: &nalgebra::Vector3<f64>) -> String {
     format!("{} {} {}", fmt(v.x), fmt(v.y), fmt(v.z))
 }
 
-fn write_body(
+/// Writes body `i` and its subtree. `joint_attrs(joint, k)` gives extra attributes of the hinge of
+/// the joint's anatomical dof `k` (empty for the bare astronaut); `joint_order` receives the MJCF
+/// joint names in file order and `qpos0` their initial angles.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn write_body(
     a: &Astronaut,
     children: &[Vec<usize>],
     i: usize,
@@ -85,6 +98,7 @@ fn write_body(
     w: &mut String,
     joint_order: &mut Vec<String>,
     qpos0: &mut Vec<f64>,
+    joint_attrs: &dyn Fn(&AstronautJoint, usize) -> String,
 ) -> Result<(), AstronautError> {
     let m = &a.model;
     let b = &m.bodies[i];
@@ -118,10 +132,11 @@ fn write_body(
         let name = format!("{}.{label}", j.name);
         let _ = writeln!(
             w,
-            "{pad}  <joint name=\"{name}\" type=\"hinge\" pos=\"0 0 0\" axis=\"{} {} {}\"/>",
+            "{pad}  <joint name=\"{name}\" type=\"hinge\" pos=\"0 0 0\" axis=\"{} {} {}\"{}/>",
             fmt(axis[0] * sign),
             fmt(axis[1] * sign),
-            fmt(axis[2] * sign)
+            fmt(axis[2] * sign),
+            joint_attrs(j, k)
         );
         joint_order.push(name);
         qpos0.push(j.initial[k]);
@@ -188,7 +203,16 @@ fn write_body(
         }
     }
     for &c in &children[i] {
-        write_body(a, children, c, depth + 1, w, joint_order, qpos0)?;
+        write_body(
+            a,
+            children,
+            c,
+            depth + 1,
+            w,
+            joint_order,
+            qpos0,
+            joint_attrs,
+        )?;
     }
     let _ = writeln!(w, "{pad}</body>");
     Ok(())

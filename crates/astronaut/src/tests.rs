@@ -197,10 +197,8 @@ fn euler_and_quaternion_models_agree() {
 fn total_mass_is_the_sum_of_table_1() {
     let scn = scenario();
     let a = Astronaut::from_scenario(&scn, BallJoints::Quaternion, true).unwrap();
-    let want = scn.astronaut.mass()
-        + scn.satellite.mass
-        + scn.bar.mass
-        + default_right_foot_inertia().mass;
+    let want =
+        scn.astronaut.mass() + scn.satellite.mass + scn.bar.mass + scn.astronaut.right_foot.mass;
     assert!((a.model.total_mass() - want).abs() < 1e-12 * want);
 }
 
@@ -241,4 +239,37 @@ fn bad_specs_are_errors_naming_the_problem() {
         err.to_string(),
         "scenario astronaut: joint `l_knee`: 2 initial angles, expected 1"
     );
+}
+
+/// Condition number (2-norm) of a symmetric positive definite matrix.
+fn spd_condition(m: &DMatrix<f64>) -> f64 {
+    let e = m.clone().symmetric_eigen().eigenvalues;
+    e.max() / e.min()
+}
+
+#[test]
+fn open_tree_mass_matrix_is_well_conditioned_with_a_real_foot() {
+    // The right foot is a 1.17 kg segment (de Leva 1996 estimate). With the former 10 g,
+    // 1e-5 kg m^2 regulariser cond(M) was 3.2e7 at the zero posture (Pinocchio on the same tree);
+    // with the foot it is 4.2e5 there. The bound leaves room for other postures, not for a foot
+    // hundreds of times lighter than the shank.
+    const MAX_CONDITION: f64 = 2e6;
+    let scn = scenario();
+    let a = Astronaut::from_scenario(&scn, BallJoints::Quaternion, false).unwrap();
+    let mut ws = Workspace::new(&a.model);
+    let n = a.n_angles();
+    let postures = [
+        ("initial", a.initial_angles()),
+        ("zero", DVector::zeros(n)),
+        (
+            "alternating 0.6 rad",
+            DVector::from_fn(n, |i, _| if i % 2 == 0 { 0.6 } else { -0.6 }),
+        ),
+    ];
+    for (label, angles) in postures {
+        let m = crba(&a.model, &mut ws, &a.q_from_angles(&angles)).clone();
+        let c = spd_condition(&m);
+        println!("cond(M) at the {label} posture: {c:.3e}");
+        assert!(c < MAX_CONDITION, "{label} posture: cond(M) = {c:e}");
+    }
 }

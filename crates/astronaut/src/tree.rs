@@ -5,8 +5,10 @@
 //! The left boot is the ground: the world frame is the left foot's segment frame (origin at the left
 //! ankle centre, axes of `docs/model.md`). The tree grows left lower leg -> left upper leg -> pelvis ->
 //! (right upper leg -> right lower leg -> right foot), (torso -> upper arms -> forearms -> hands). The
-//! right foot is a massless body behind the right ankle joint; its frame `right_boot` is what the
-//! loop-closure weld clamps. The palm frames `left_palm` / `right_palm` sit at the mid-palm.
+//! right foot is a real segment behind the right ankle joint (the scenario's `r_foot`: 1.17 kg, an
+//! estimate from de Leva 1996, the paper having no feet); its frame `right_boot` at the ankle centre
+//! is what the loop-closure weld clamps. The left foot is the ground itself. The palm frames
+//! `left_palm` / `right_palm` sit at the mid-palm.
 //!
 //! # Angles
 //! Joint coordinates are anatomical (distal relative to proximal, `docs/model.md`: `R_distal_in_proximal =
@@ -101,16 +103,11 @@ pub struct AstronautSpec {
     pub palms: Vec<(String, Vector3<f64>)>,
     /// Free bodies to append (satellite, bar), possibly empty.
     pub free_bodies: Vec<FreeBodySpec>,
-    /// Inertia of the right foot body (frame at the right ankle centre). The paper has no feet; a small
-    /// nonzero inertia keeps the open-tree mass matrix nonsingular. Once the boot is welded it has
-    /// zero velocity and acceleration, so it exerts no force: it does not change the constrained motion.
+    /// Inertia of the right foot body (frame at the right ankle centre, segment axes). Once the boot is
+    /// welded the foot has zero velocity and acceleration, so it exerts no force on the constrained
+    /// motion; in the open tree it is a segment like the others (a foot much lighter than the
+    /// shank makes the open-tree mass matrix ill-conditioned).
     pub right_foot_inertia: SpatialInertia,
-}
-
-/// Default [`AstronautSpec::right_foot_inertia`]: 10 g point mass with 1e-5 kg m^2 isotropic inertia at
-/// the ankle centre (regularisation only, see the field's doc).
-pub fn default_right_foot_inertia() -> SpatialInertia {
-    SpatialInertia::new(0.01, Vector3::zeros(), Matrix3::identity() * 1e-5)
 }
 
 /// One anatomical joint of the built model.

@@ -311,6 +311,48 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
     })
 }
 
+/// The assembled initial configuration of the dynamic coupling: what [`simulate`] starts from
+/// (before its velocity projection, which leaves these velocities unchanged when the bar starts at
+/// rest). Bar and satellite axes are parallel to the world at t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InitialConfiguration {
+    /// The 31 anatomical angles after the assembly onto the wheel rim, rad (scenario order).
+    pub angles: nalgebra::DVector<f64>,
+    /// Bar CoM, world, m.
+    pub bar_position: Vector3<f64>,
+    /// Bar CoM velocity, world, m/s.
+    pub bar_velocity: Vector3<f64>,
+    /// Satellite CoM, world, m.
+    pub satellite_position: Vector3<f64>,
+    /// Satellite CoM velocity, world, m/s.
+    pub satellite_velocity: Vector3<f64>,
+    /// Satellite angular velocity in its body axes, rad/s.
+    pub satellite_omega_body: Vector3<f64>,
+    /// Largest change of an anatomical angle made by the assembly, rad.
+    pub assembly_change: f64,
+}
+
+/// The assembled initial configuration of the dynamic coupling (for exporting the scene).
+pub fn initial_configuration(scn: &Scenario) -> Result<InitialConfiguration, DynamicError> {
+    let astro = Astronaut::from_scenario(scn, BallJoints::Quaternion, true)?;
+    let init = setup::initial_state(scn, &astro)?;
+    let model = &astro.model;
+    let q = nalgebra::DVector::from_column_slice(&init.y[..model.nq]);
+    let v = &init.y[model.nq..];
+    let bar = &model.bodies[astro.free_body("bar")?];
+    let sat = &model.bodies[astro.free_body("satellite")?];
+    let vec3 = |x: &[f64]| Vector3::new(x[0], x[1], x[2]);
+    Ok(InitialConfiguration {
+        angles: astro.angles_from_q(&q),
+        bar_position: vec3(&q.as_slice()[bar.idx_q..]),
+        bar_velocity: vec3(&v[bar.idx_v + 3..]),
+        satellite_position: vec3(&q.as_slice()[sat.idx_q..]),
+        satellite_velocity: vec3(&v[sat.idx_v + 3..]),
+        satellite_omega_body: vec3(&v[sat.idx_v..]),
+        assembly_change: init.assembly_change,
+    })
+}
+
 /// Turns integrated states into trajectory samples (forces from one evaluation at each).
 struct Recorder {
     samples: Vec<Sample>,

@@ -18,6 +18,7 @@ mod plots;
 mod plots_sts49;
 mod progress;
 mod recommendations;
+mod replay;
 mod run;
 mod sweep;
 mod sweep_plots;
@@ -41,7 +42,9 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Run both engines on one scenario and compare them.
     Compare(compare::CompareArgs),
-    /// Export the astronaut model to other formats.
+    /// Write the 3D browser replay (`replay.html`) of a run directory, or of two overlaid.
+    Replay(replay::ReplayArgs),
+    /// Export the astronaut model (or the whole capture scene) to other formats.
     Export(export::ExportArgs),
     /// Joint torques for a recorded motion (CSV).
     InverseDynamics(inverse_dynamics::InverseDynamicsArgs),
@@ -65,6 +68,7 @@ fn main() {
         Some(Command::Calibrate(a)) => calibrate::calibrate(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Export(a)) => export::run(a),
+        Some(Command::Replay(a)) => replay::run(a),
         Some(Command::InverseDynamics(a)) => inverse_dynamics::run(a),
         Some(Command::Geodesy(a)) => geodesy::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),

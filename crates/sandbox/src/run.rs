@@ -1,5 +1,6 @@
 //! `sandbox` (default run) and `sandbox run`: run a scenario on an engine, print
-//! the published comparison and write `trajectory.csv`, `torques.csv`, `summary.json` and the plots.
+//! the published comparison and write `trajectory.csv`, `torques.csv`, `summary.json`, the 3D
+//! replay `replay.html` and the plots.
 //!
 //! An engine is one variant of [`EngineKind`]; each produces an [`engines::EngineRun`] (the
 //! engine-neutral [`report::RunSeries`] plus its CSV tables), so the report, the plots and the files
@@ -195,13 +196,20 @@ pub fn run(args: RunArgs) -> Result<()> {
         "summary.json",
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
+    let label = format!(
+        "{} engine, {} coupling ({})",
+        summary.engine,
+        summary.coupling,
+        out.path().display()
+    );
+    crate::replay::write_for_run(&out, &label, s, &engine_run.trajectory)?;
     if !args.no_plots {
         crate::plots_sts49::write_all(&engine_run.series, &engine_run.extra_plots, out.path())?;
     }
     let _ = writeln!(text);
     let _ = writeln!(
         text,
-        "wrote {}/ (trajectory.csv{}, summary.json{})",
+        "wrote {}/ (trajectory.csv{}, summary.json, replay.html{})",
         out.path().display(),
         if engine_run.torques_csv.is_some() {
             ", torques.csv"

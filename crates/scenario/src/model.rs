@@ -193,6 +193,11 @@ pub struct Astronaut {
     pub k_stop: f64,
     /// Mid-palm point in the hand frame, m (the point that holds the wheel rim).
     pub palm_in_hand: Vector3<f64>,
+    /// The right foot (`r_foot`), distal to the right ankle: frame at the ankle centre, axes of a
+    /// segment frame. The paper has no feet; this is an estimate (its source is in the asset). The
+    /// left foot is the foot restraint itself (the tree's ground), so it has no body. Not counted
+    /// in [`Astronaut::mass`], which is Table 1's segments.
+    pub right_foot: Segment,
 }
 
 /// The segment names, in the order of [`Astronaut::segments`].

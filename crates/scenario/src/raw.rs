@@ -133,6 +133,8 @@ pub struct RawMassProperties {
     pub pelvis: RawMassRow,
     pub upper_leg: RawMassRow,
     pub lower_leg: RawMassRow,
+    /// The right foot (with its boot): not in Table 1, an estimate with its source.
+    pub foot: RawMassRow,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -156,6 +158,8 @@ pub struct RawAnthropometry {
     pub trunk_com: Quantity<[f64; 3]>,
     pub head_com: Quantity<[f64; 3]>,
     pub plss_com: Quantity<[f64; 3]>,
+    /// The right foot's centre of mass in its frame at the right ankle centre.
+    pub foot_com: Quantity<[f64; 3]>,
 }
 
 /// One joint type of Table 1. Sided joints (all but the sacroiliac) carry `*_right` and `*_left`;

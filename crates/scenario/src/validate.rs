@@ -552,6 +552,7 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
     let pelvis = mass_row(cx, &mp.pelvis, &format!("{p}.pelvis"))?;
     let upper_leg = mass_row(cx, &mp.upper_leg, &format!("{p}.upper_leg"))?;
     let lower_leg = mass_row(cx, &mp.lower_leg, &format!("{p}.lower_leg"))?;
+    let foot = mass_row(cx, &mp.foot, &format!("{p}.foot"))?;
 
     let an = &a.anthropometry;
     let p = "astronaut.anthropometry";
@@ -604,6 +605,7 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
     let trunk_com = cx.vec3(&an.trunk_com, &path("trunk_com"), "m")?;
     let head_com = cx.vec3(&an.head_com, &path("head_com"), "m")?;
     let plss_com = cx.vec3(&an.plss_com, &path("plss_com"), "m")?;
+    let foot_com = cx.vec3(&an.foot_com, &path("foot_com"), "m")?;
 
     // The torso: head + trunk + PLSS as one rigid segment (docs/model.md, "The astronaut").
     let (torso_mass, torso_com, torso_inertia) = combine_parts(&[
@@ -921,5 +923,11 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
         joints,
         k_stop,
         palm_in_hand: down(l_h),
+        right_foot: Segment {
+            name: "r_foot".to_string(),
+            mass: foot.0,
+            com: foot_com,
+            inertia: foot.1,
+        },
     })
 }
