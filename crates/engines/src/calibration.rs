@@ -11,6 +11,11 @@ use serde_json::json;
 
 use crate::run::SimOptions;
 
+pub mod config;
+pub mod fit;
+pub mod objective;
+pub mod search;
+
 /// Gap search interval, m: from touching at t = 0 to a gap the bar cannot cross in the window.
 pub const GAP_BRACKET: (f64, f64) = (0.0, 0.3);
 /// Gap tolerance, m (1 um: far below anything the contact time resolves).

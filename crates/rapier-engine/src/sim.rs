@@ -234,8 +234,10 @@ fn ring_geometry(
 }
 
 /// Forces of one instant, with the narrow-phase gate applied (a gated side exerts nothing).
+#[allow(clippy::too_many_arguments)]
 fn gated_forces(
     scenario: &Scenario,
+    time: f64,
     bar: &BodyMotion,
     sat: &BodyMotion,
     mid: &Vector3<f64>,
@@ -247,6 +249,7 @@ fn gated_forces(
         shoulder_mid: *mid,
         shoulder_mid_velocity: *mid_v,
         ring: ParryRing { radius, gate },
+        time,
     };
     task::forces(scenario, bar, sat, &inputs)
 }
@@ -435,7 +438,7 @@ fn run_kinematic(
             // After a capture loss the run carries on from, neither v-guide touches the ring.
             gate = [false, false];
         }
-        let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
+        let f = gated_forces(scenario, time, &bar, &sat, &mid, &mid_v, radius, gate);
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
         }
@@ -711,7 +714,7 @@ fn run_dynamic(
         update_springs(&mut world, &parts, a.k_stop);
         let (mid, mid_v) = shoulder_midpoint(&world, &parts);
         let (radius, gate, diff) = ring_geometry(scenario, &world, &tb, options, &bar, &sat);
-        let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
+        let f = gated_forces(scenario, time, &bar, &sat, &mid, &mid_v, radius, gate);
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
         }

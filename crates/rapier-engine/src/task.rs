@@ -83,6 +83,8 @@ pub struct TaskInputs {
     pub shoulder_mid_velocity: Vector3<f64>,
     /// The ring each v-guide's contact law is measured against.
     pub ring: ParryRing,
+    /// Time, s (the push ramp-up of eq. 4, `task_physics::push_ramp`).
+    pub time: f64,
 }
 
 /// Eqs. 1-5 at one instant: `task_physics::task_forces_on` with rapier's ring.
@@ -95,6 +97,7 @@ pub fn forces(
     task_forces_on(
         scenario,
         &inputs.ring,
+        inputs.time,
         &bar.state(),
         &satellite.state(),
         &inputs.shoulder_mid,

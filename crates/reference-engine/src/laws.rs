@@ -62,13 +62,21 @@ impl<'s> Laws<'s> {
             task_forces_on(
                 self.scenario,
                 &FreeOfRing,
+                t,
                 bar,
                 satellite,
                 &mid,
                 &self.shoulder_velocity,
             )
         } else {
-            task_forces(self.scenario, bar, satellite, &mid, &self.shoulder_velocity)
+            task_forces(
+                self.scenario,
+                t,
+                bar,
+                satellite,
+                &mid,
+                &self.shoulder_velocity,
+            )
         }
     }
 }

@@ -60,6 +60,9 @@ pub struct Row {
     pub note: String,
     /// Our value in a second run (see [`Comparison::second`]), if one was added.
     pub ours_second: Option<Ours>,
+    /// Our value in each further run of [`Comparison::columns`] (`None`: the row is not in it).
+    #[serde(default)]
+    pub ours_columns: Vec<Option<Ours>>,
 }
 
 /// The full comparison.
@@ -69,6 +72,10 @@ pub struct Comparison {
     pub budget: MomentumBudget,
     /// What the second column of ours is (e.g. "s = -1"), if one was added.
     pub second: Option<String>,
+    /// Labels of further columns (e.g. calibrated variants), one per entry of each row's
+    /// `ours_columns`.
+    #[serde(default)]
+    pub columns: Vec<String>,
 }
 
 /// The quantity names of `published.json` that this crate knows how to compute. A test checks that
@@ -299,12 +306,14 @@ pub fn compare(
             difference,
             note,
             ours_second: None,
+            ours_columns: Vec::new(),
         });
     }
     Ok(Comparison {
         rows,
         budget,
         second: None,
+        columns: Vec::new(),
     })
 }
 
@@ -387,6 +396,19 @@ impl Comparison {
         }
     }
 
+    /// Adds `other`'s values as a further column labelled `label` (rows matched by quantity).
+    pub fn add_column(&mut self, label: &str, other: &Comparison) {
+        self.columns.push(label.to_string());
+        for row in &mut self.rows {
+            let v = other
+                .rows
+                .iter()
+                .find(|o| o.quantity == row.quantity)
+                .map(|o| o.ours.clone());
+            row.ours_columns.push(v);
+        }
+    }
+
     /// The table as fixed-width text for the terminal.
     pub fn to_text(&self) -> String {
         let show = |o: &Ours| match o {
@@ -394,22 +416,24 @@ impl Comparison {
             Ours::Text(t) => t.clone(),
             Ours::Missing(why) => format!("n/a ({why})"),
         };
-        let mut out = String::new();
-        match &self.second {
-            None => out.push_str(&format!(
-                "{:<58} {:>16} {:>12} {:>10}  {}\n",
-                "quantity [unit]", "published", "ours", "diff", "note"
-            )),
-            Some(label) => out.push_str(&format!(
-                "{:<58} {:>16} {:>12} {:>10} {:>12}  {}\n",
-                "quantity [unit]",
-                "published",
-                "ours",
-                "diff",
-                format!("ours, {label}"),
-                "note"
-            )),
+        // Extra columns: the second run, then the further ones, each `(header, width, label of
+        // its continuation line)`.
+        let mut extras: Vec<(String, usize, String)> = Vec::new();
+        if let Some(label) = &self.second {
+            extras.push((format!("ours, {label}"), 12, "second:".into()));
         }
+        for label in &self.columns {
+            extras.push((label.clone(), label.len().max(12), format!("{label}:")));
+        }
+        let mut out = String::new();
+        out.push_str(&format!(
+            "{:<58} {:>16} {:>12} {:>10}",
+            "quantity [unit]", "published", "ours", "diff"
+        ));
+        for (header, width, _) in &extras {
+            out.push_str(&format!(" {header:>width$}"));
+        }
+        out.push_str("  note\n");
         for r in &self.rows {
             let name = match &r.unit {
                 Some(u) => format!("{} [{}]", r.quantity, u),
@@ -418,15 +442,27 @@ impl Comparison {
             let ours = show(&r.ours);
             let diff = r.difference.map(format_number).unwrap_or_default();
             let published = r.published.display();
-            let second = match (&self.second, &r.ours_second) {
-                (None, _) => None,
-                (Some(_), Some(o)) => Some(show(o)),
-                (Some(_), None) => Some(String::new()),
-            };
-            if ours.len() > 12 || second.as_ref().is_some_and(|s| s.len() > 12) {
+            let mut values: Vec<String> = Vec::new();
+            if self.second.is_some() {
+                values.push(r.ours_second.as_ref().map(show).unwrap_or_default());
+            }
+            for k in 0..self.columns.len() {
+                values.push(
+                    r.ours_columns
+                        .get(k)
+                        .and_then(|o| o.as_ref())
+                        .map(show)
+                        .unwrap_or_default(),
+                );
+            }
+            let too_wide = values
+                .iter()
+                .zip(&extras)
+                .any(|(v, (_, width, _))| v.len() > *width);
+            if ours.len() > 12 || too_wide {
                 out.push_str(&format!("{name:<58} {published:>16} {ours}\n"));
-                if let Some(s2) = &second {
-                    out.push_str(&format!("{:<58} {:>16} {s2}\n", "", "second:"));
+                for (v, (_, _, label)) in values.iter().zip(&extras) {
+                    out.push_str(&format!("{:<58} {label:>16} {v}\n", ""));
                 }
                 if !r.note.is_empty() {
                     out.push_str(&format!(
@@ -435,16 +471,11 @@ impl Comparison {
                     ));
                 }
             } else {
-                match &second {
-                    None => out.push_str(&format!(
-                        "{name:<58} {published:>16} {ours:>12} {diff:>10}  {}\n",
-                        r.note
-                    )),
-                    Some(s2) => out.push_str(&format!(
-                        "{name:<58} {published:>16} {ours:>12} {diff:>10} {s2:>12}  {}\n",
-                        r.note
-                    )),
+                out.push_str(&format!("{name:<58} {published:>16} {ours:>12} {diff:>10}"));
+                for (v, (_, width, _)) in values.iter().zip(&extras) {
+                    out.push_str(&format!(" {v:>width$}"));
                 }
+                out.push_str(&format!("  {}\n", r.note));
             }
         }
         out

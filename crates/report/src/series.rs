@@ -428,6 +428,13 @@ impl RunSeries {
                 .copied()
                 .fold(f64::NEG_INFINITY, f64::max),
             final_value: self.arm_extension[n - 1],
+            maximum_before_contact_end: last.map(|end| {
+                t.iter()
+                    .zip(&self.arm_extension)
+                    .take_while(|(ti, _)| **ti <= end)
+                    .map(|(_, e)| *e)
+                    .fold(f64::NEG_INFINITY, f64::max)
+            }),
             method: self.arm_extension_method.clone(),
         };
 
@@ -457,6 +464,7 @@ impl RunSeries {
                 .iter()
                 .copied()
                 .fold(f64::NEG_INFINITY, f64::max),
+            peak_pull: self.hand_normal.iter().copied().fold(0.0, f64::min),
             mean_normal_over_contact: mean_over(&self.hand_normal, first.zip(last)),
             initial_normal: self.hand_normal[0],
         };

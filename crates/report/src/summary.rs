@@ -115,6 +115,9 @@ pub struct ArmSummary {
     pub initial: f64,
     pub maximum: f64,
     pub final_value: f64,
+    /// Largest e up to the end of the last contact (`None` without contact), m.
+    #[serde(default)]
+    pub maximum_before_contact_end: Option<f64>,
     /// How e is obtained (e.g. "bar pose and the initial shoulder midpoint").
     pub method: String,
 }
@@ -217,6 +220,9 @@ pub struct ContactTorques {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HandSummary {
     pub peak_normal: f64,
+    /// Most negative F_Hn (a pull), N; 0 when the hands never pull.
+    #[serde(default)]
+    pub peak_pull: f64,
     pub mean_normal_over_contact: f64,
     pub initial_normal: f64,
 }

@@ -15,8 +15,11 @@ pub const DEFAULT_PUBLISHED: &str = "assets/published.json";
 pub const DEFAULT_OUT: &str = "out/sts49";
 /// Output directory of the default run's dynamic-coupling part.
 pub const DEFAULT_DYNAMIC_OUT: &str = "out/sts49-dynamic";
-/// The calibrated variant written by `sandbox calibrate`.
+/// The one-constant variant written by `sandbox calibrate --one-constant`.
 pub const CALIBRATED_SCENARIO: &str = "assets/sts49-calibrated.json";
+/// The calibrated variants of `sandbox calibrate`, per coupling.
+pub const CALIBRATED_KINEMATIC: &str = "assets/sts49-calibrated-kinematic.json";
+pub const CALIBRATED_DYNAMIC: &str = "assets/sts49-calibrated-dynamic.json";
 
 /// A scenario loaded from a file with overrides applied, and the edited text.
 pub struct Loaded {

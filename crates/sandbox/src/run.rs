@@ -14,8 +14,9 @@ use scenario::{Coupling, EngineKind, IntegratorKind};
 
 use crate::cli;
 use crate::inputs::{
-    budget_constants, load_published, load_scenario, orbit_summary, DEFAULT_DYNAMIC_OUT,
-    DEFAULT_OUT, DEFAULT_PUBLISHED, DEFAULT_SCENARIO,
+    budget_constants, load_published, load_scenario, orbit_summary, CALIBRATED_DYNAMIC,
+    CALIBRATED_KINEMATIC, CALIBRATED_SCENARIO, DEFAULT_DYNAMIC_OUT, DEFAULT_OUT, DEFAULT_PUBLISHED,
+    DEFAULT_SCENARIO,
 };
 use crate::output::OutputDir;
 
@@ -45,6 +46,10 @@ pub struct RunArgs {
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Another scenario (e.g. a calibrated variant) run the same way and shown as a further column
+    /// of the published table, labelled by its file name (repeatable).
+    #[arg(long = "column", value_name = "FILE")]
+    pub columns: Vec<PathBuf>,
 }
 
 impl Default for RunArgs {
@@ -58,6 +63,7 @@ impl Default for RunArgs {
             out: DEFAULT_OUT.into(),
             published: DEFAULT_PUBLISHED.into(),
             no_plots: false,
+            columns: Vec::new(),
         }
     }
 }
@@ -129,6 +135,26 @@ pub fn run(args: RunArgs) -> Result<()> {
         summary_damped = Some(sum);
     }
 
+    // Further scenarios (calibrated variants) as further columns, in the same coupling.
+    let mut column_summaries = Vec::new();
+    for path in &args.columns {
+        let col = load_scenario(path, &[])?;
+        let label = path
+            .file_stem()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| col.origin.clone());
+        let r = engines::simulate(args.engine, &col.scenario, &col.origin, &opts, &mut |_| {})
+            .with_context(|| format!("the column scenario {}", col.origin))?;
+        let mut sum = r
+            .series
+            .summarize()
+            .with_context(|| format!("summarising {}", col.origin))?;
+        sum.orbit = summary.orbit.clone();
+        let c = report::compare(&published, &sum, &budget_constants(&col.scenario))?;
+        comparison.add_column(&label, &c);
+        column_summaries.push(serde_json::json!({ "scenario": col.origin, "summary": sum }));
+    }
+
     let _ =
         writeln!(text,
         "STS-49 capture: {} engine, {} coupling, scenario {} ({:.2} s simulated in {:.3} s wall)",
@@ -187,6 +213,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         "overrides": args.set,
         "summary": summary,
         "summary_damped_hand_law": summary_damped,
+        "summary_columns": column_summaries,
         "comparison": comparison,
         "samples": engine_run.trajectory.samples.len(),
         "diagnostics": engine_run.diagnostics,
@@ -219,8 +246,19 @@ pub fn run(args: RunArgs) -> Result<()> {
 
 /// `cargo run --release -p sandbox` with no arguments.
 pub fn default_run() -> Result<()> {
-    // The paper's method first (kinematic coupling, reference engine), with the published table.
-    run(RunArgs::default())?;
+    // The paper's method first (kinematic coupling, reference engine), with the published table;
+    // the calibrated variants of this coupling (`sandbox calibrate`) are further columns.
+    let shipped = |names: &[&str]| -> Vec<PathBuf> {
+        names
+            .iter()
+            .map(PathBuf::from)
+            .filter(|p| p.exists())
+            .collect()
+    };
+    run(RunArgs {
+        columns: shipped(&[CALIBRATED_SCENARIO, CALIBRATED_KINEMATIC]),
+        ..RunArgs::default()
+    })?;
     // The two-way dynamic coupling of docs/model.md on the same scenario: what none of the published
     // work did (the body's inertia and passive stiffness act on the bar; the force the bar actually
     // receives is reported beside the commanded push).
@@ -228,6 +266,7 @@ pub fn default_run() -> Result<()> {
     run(RunArgs {
         coupling: Some(Coupling::Dynamic),
         out: DEFAULT_DYNAMIC_OUT.into(),
+        columns: shipped(&[CALIBRATED_DYNAMIC]),
         ..RunArgs::default()
     })?;
     // The same scenario on rapier beside the reference: `sandbox compare`.

@@ -394,6 +394,8 @@ pub struct Hand {
     pub c_d: f64,
     /// Sign s of the C_d term: +1 as printed (anti-damping), -1 damping.
     pub c_d_sign: f64,
+    /// Ramp-up time T of the eq. 4 push, s: the push is `min(t / T, 1) F_Hn` (0: as printed).
+    pub push_ramp_time: f64,
 }
 
 /// Initial conditions beyond the posture.

@@ -111,6 +111,9 @@ pub struct RawHand {
     pub c_p: Quantity<f64>,
     pub c_d: Quantity<f64>,
     pub c_d_sign: Quantity<f64>,
+    /// Optional (absent: 0 s, eq. 4 as printed): the push ramps up linearly over this time.
+    #[serde(default)]
+    pub push_ramp_time: Option<Quantity<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -349,6 +349,10 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
         c_p: cx.scalar(&h.c_p, "hand.c_p", "N/m", NonNegative)?,
         c_d: cx.scalar(&h.c_d, "hand.c_d", "N s/m", NonNegative)?,
         c_d_sign: cx.scalar(&h.c_d_sign, "hand.c_d_sign", "1", Sign)?,
+        push_ramp_time: match &h.push_ramp_time {
+            Some(q) => cx.scalar(q, "hand.push_ramp_time", "s", NonNegative)?,
+            None => 0.0,
+        },
     };
 
     let astronaut = astronaut(&cx, &raw.astronaut)?;

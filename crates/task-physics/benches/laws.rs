@@ -47,6 +47,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 task_forces(
                     &s,
+                    0.0,
                     black_box(&bar),
                     black_box(&sat),
                     &shoulder,

@@ -47,9 +47,22 @@ pub fn arm_extension(
 }
 
 /// Eq. 4: `F_Hn = C_p (R - e) + s C_d v`, N. `e` in m, `e_dot` (= v) in m/s; `s` is
-/// `hand.c_d_sign` (+1 as printed).
+/// `hand.c_d_sign` (+1 as printed). The law as printed, without the ramp-up of [`push_ramp`]
+/// (which [`hand_forces`] applies).
 pub fn normal_push(hand: &Hand, e: f64, e_dot: f64) -> f64 {
     hand.c_p * (hand.reach - e) + hand.c_d_sign * hand.c_d * e_dot
+}
+
+/// The push ramp-up factor at time `t` (s): `min(t / T, 1)` (0 before t = 0) with
+/// `T = hand.push_ramp_time`, and 1 at every time when `T = 0` (eq. 4 as printed). [`hand_forces`]
+/// multiplies the eq. 4 force by it, so the push grows linearly from zero over the first `T`
+/// seconds; the eq. 5 tangential forces are not ramped (they cancel the friction).
+pub fn push_ramp(hand: &Hand, t: f64) -> f64 {
+    if hand.push_ramp_time > 0.0 {
+        (t / hand.push_ramp_time).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
 }
 
 /// Eq. 5: the hand forces `(h_L, h_R)` along the bar's y axis, N, from the friction forces on the
@@ -68,7 +81,7 @@ pub struct HandForces {
     pub e: f64,
     /// de/dt, m/s.
     pub e_dot: f64,
-    /// F_Hn of eq. 4, N (> 0 pushes toward the satellite).
+    /// F_Hn of eq. 4 times the ramp-up factor [`push_ramp`], N (> 0 pushes toward the satellite).
     pub f_normal: f64,
     /// The push `-F_Hn n`, N, applied at the wheel centre.
     pub push: Vector3<f64>,
@@ -131,7 +144,7 @@ impl HandForces {
 /// The hand forces of eqs. 4-5 on the bar.
 ///
 /// # Arguments
-/// `bar`: bar state (world); `bar_geometry`: wheel centre and radius in the bar frame;
+/// `t`: time, s (for the ramp-up, [`push_ramp`]); `bar`: bar state (world); `bar_geometry`: wheel centre and radius in the bar frame;
 /// `ring_normal`: ring normal n (world, toward the astronaut); `ring_radius`: r_s, m; `e`, `e_dot`:
 /// arm extension (m) and rate (m/s) from [`arm_extension`]; `friction_left`, `friction_right`: the
 /// friction forces on the bar at the two v-guides (world, N, e.g.
@@ -139,6 +152,7 @@ impl HandForces {
 #[allow(clippy::too_many_arguments)]
 pub fn hand_forces(
     hand: &Hand,
+    t: f64,
     bar: &BodyState,
     bar_geometry: &Bar,
     ring_normal: &Unit<Vector3<f64>>,
@@ -148,7 +162,7 @@ pub fn hand_forces(
     friction_left: &Vector3<f64>,
     friction_right: &Vector3<f64>,
 ) -> HandForces {
-    let f_normal = normal_push(hand, e, e_dot);
+    let f_normal = push_ramp(hand, t) * normal_push(hand, e, e_dot);
     let tau = Unit::new_normalize(bar.vector_world(&Vector3::y()));
     let (h_left, h_right) = counter_rotary_forces(
         ring_radius,

@@ -103,11 +103,12 @@ impl ContactRing for ExactRing {
 /// Evaluates eqs. 1-5 for the scenario at one instant on the exact ring
 /// ([`task_forces_on`] with [`ExactRing`]).
 ///
-/// `bar`, `satellite`: world states; `shoulder_mid`, `shoulder_mid_velocity`: the midpoint of the
+/// `t`: time, s (the push ramp-up, [`crate::push_ramp`]); `bar`, `satellite`: world states; `shoulder_mid`, `shoulder_mid_velocity`: the midpoint of the
 /// two shoulder joint centres and its velocity (world, m and m/s), from the astronaut's posture.
 /// The hand law's friction inputs are this instant's contact friction (eq. 5).
 pub fn task_forces(
     scenario: &Scenario,
+    t: f64,
     bar: &BodyState,
     satellite: &BodyState,
     shoulder_mid: &Vector3<f64>,
@@ -116,6 +117,7 @@ pub fn task_forces(
     task_forces_on(
         scenario,
         &ExactRing,
+        t,
         bar,
         satellite,
         shoulder_mid,
@@ -132,6 +134,7 @@ pub fn task_forces(
 pub fn task_forces_on(
     scenario: &Scenario,
     geometry: &impl ContactRing,
+    t: f64,
     bar: &BodyState,
     satellite: &BodyState,
     shoulder_mid: &Vector3<f64>,
@@ -171,6 +174,7 @@ pub fn task_forces_on(
     let n = Unit::new_normalize(satellite.vector_world(ring.normal_body.as_ref()));
     let hand = hand_forces(
         &scenario.hand,
+        t,
         bar,
         &scenario.bar,
         &n,

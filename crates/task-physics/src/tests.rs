@@ -411,6 +411,49 @@ fn normal_push_follows_eq_4_with_either_sign() {
 }
 
 #[test]
+fn push_ramps_linearly_from_zero_and_only_the_push() {
+    // T = 0 is eq. 4 as printed at every instant; T = 2 s scales the whole eq. 4 force (both
+    // terms) by t / T up to T, then by 1; the eq. 5 tangential forces are not ramped.
+    let s = sts49();
+    let mut h = s.hand;
+    for t in [-1.0, 0.0, 0.3, 5.0] {
+        assert_eq!(push_ramp(&h, t), 1.0, "T = 0 at t = {t}");
+    }
+    h.push_ramp_time = 2.0;
+    assert_eq!(push_ramp(&h, -0.1), 0.0);
+    assert_eq!(push_ramp(&h, 0.0), 0.0);
+    close(push_ramp(&h, 0.5), 0.25);
+    close(push_ramp(&h, 1.5), 0.75);
+    assert_eq!(push_ramp(&h, 2.0), 1.0);
+    assert_eq!(push_ramp(&h, 7.0), 1.0);
+    let (bar, sat) = setup(&s, 0.01, s.satellite.spin_rate, 0.0, 0.0);
+    let left = contact(&s, &bar, &sat, Side::Left);
+    let right = contact(&s, &bar, &sat, Side::Right);
+    let n = nalgebra::Unit::new_normalize(sat.vector_world(s.satellite.ring.normal_body.as_ref()));
+    let at = |hand: &scenario::Hand, t: f64| {
+        hand_forces(
+            hand,
+            t,
+            &bar,
+            &s.bar,
+            &n,
+            s.satellite.ring.radius,
+            0.55,
+            0.2,
+            &left.friction_on_bar(),
+            &right.friction_on_bar(),
+        )
+    };
+    let full = at(&s.hand, 0.5);
+    let ramped = at(&h, 0.5);
+    close(full.f_normal, normal_push(&s.hand, 0.55, 0.2));
+    close(ramped.f_normal, 0.25 * full.f_normal);
+    close_v(ramped.push, full.push * 0.25);
+    assert_eq!((ramped.h_left, ramped.h_right), (full.h_left, full.h_right));
+    assert_eq!(at(&h, 3.0), full);
+}
+
+#[test]
 fn eq_5_by_hand() {
     // F_tL = 2.5 N up on the left, F_tR = 2.5 N down on the right, r_s = 1.175, r_w = 0.145:
     // F_HtR = ((1.03)(2.5) + (1.32)(2.5)) / 0.29 = 20.2586... N, upward (opposite to F_tR).
@@ -432,6 +475,7 @@ fn hand_forces_cancel_the_friction_moment_and_force() {
     for right_friction in [right.friction_on_bar(), Vector3::zeros()] {
         let h = hand_forces(
             &s.hand,
+            0.0,
             &bar,
             &s.bar,
             &n,
@@ -529,6 +573,7 @@ fn sample_trajectory() -> Trajectory {
             nalgebra::Unit::new_normalize(sat.vector_world(s.satellite.ring.normal_body.as_ref()));
         let h = hand_forces(
             &s.hand,
+            0.0,
             &bar,
             &s.bar,
             &n_w,

@@ -169,7 +169,7 @@ fn add_world_force(
 impl Forcing for Sts49Forcing<'_> {
     fn apply(
         &mut self,
-        _t: f64,
+        t: f64,
         model: &Model,
         ws: &Workspace,
         q: &DVector<f64>,
@@ -245,6 +245,7 @@ impl Forcing for Sts49Forcing<'_> {
         let normal = Unit::new_normalize(satellite.vector_world(ring.normal_body.as_ref()));
         let hand = hand_forces(
             &scn.hand,
+            t,
             &bar,
             &scn.bar,
             &normal,

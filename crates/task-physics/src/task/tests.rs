@@ -39,7 +39,7 @@ fn states(s: &Scenario) -> (BodyState, BodyState) {
 fn forces(s: &Scenario, ring: &impl ContactRing) -> TaskForces {
     let (bar, sat) = states(s);
     let mid = Vector3::new(-0.3, 1.2, 0.81);
-    task_forces_on(s, ring, &bar, &sat, &mid, &Vector3::zeros())
+    task_forces_on(s, ring, 0.0, &bar, &sat, &mid, &Vector3::zeros())
 }
 
 #[test]
@@ -91,6 +91,7 @@ fn a_gated_side_exerts_nothing_and_feeds_no_friction() {
     let n = Unit::new_normalize(sat.vector_world(ring.normal_body.as_ref()));
     let hand = hand_forces(
         &s.hand,
+        0.0,
         &bar,
         &s.bar,
         &n,
