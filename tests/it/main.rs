@@ -1,4 +1,5 @@
 //! Workspace integration tests: one binary, one module per concern.
+mod actuation;
 mod architecture;
 mod capture;
 mod rapier;

@@ -88,19 +88,7 @@ fn simulate_dynamic(
         capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     };
     let mut series = RunSeries::from_trajectory(&traj, &meta);
-    let mut extra = extra_series(&traj);
-    extra.hand_received_normal = traj
-        .samples
-        .iter()
-        .map(|x| {
-            let n = x
-                .hand
-                .push
-                .try_normalize(1e-300)
-                .unwrap_or_else(nalgebra::Vector3::x);
-            x.hand.received.dot(&n)
-        })
-        .collect();
+    let extra = extra_series(&traj);
     let max_diff = traj
         .samples
         .iter()

@@ -68,3 +68,50 @@ pub fn peak_torques(
     };
     Ok(report::torque_rows(&peak(reference)?, &peak(rapier)?))
 }
+
+/// `torques.csv` with the columns `motor.<dof>` appended: the torques the engine's muscle motors
+/// applied at each sample (rapier's dynamic coupling, from the motors' impulses), beside the
+/// inverse-dynamics pass's `tau.<dof>` of the same trajectory. `rows` has one row per CSV data
+/// row, each with one value per name. The table is the one `inverse_dynamics_pass` writes (numbers
+/// and dof names, no quoted fields), so rows are extended line by line.
+pub fn append_motor_columns(csv: &str, dof_names: &[String], rows: &[Vec<f64>]) -> Result<String> {
+    let mut lines = csv.lines();
+    let header = lines
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("torques.csv has no header"))?;
+    let mut out = String::with_capacity(csv.len() * 2);
+    out.push_str(header);
+    for d in dof_names {
+        out.push_str(",motor.");
+        out.push_str(d);
+    }
+    out.push('\n');
+    let mut n = 0;
+    for (i, line) in lines.enumerate() {
+        let row = rows.get(i).ok_or_else(|| {
+            anyhow::anyhow!(
+                "torques.csv has more rows ({}) than motor samples ({})",
+                i + 1,
+                rows.len()
+            )
+        })?;
+        anyhow::ensure!(
+            row.len() == dof_names.len(),
+            "motor sample {i} has {} values for {} dof",
+            row.len(),
+            dof_names.len()
+        );
+        out.push_str(line);
+        for x in row {
+            out.push_str(&format!(",{x:?}"));
+        }
+        out.push('\n');
+        n = i + 1;
+    }
+    anyhow::ensure!(
+        n == rows.len(),
+        "torques.csv has {n} rows for {} motor samples",
+        rows.len()
+    );
+    Ok(out)
+}
