@@ -34,12 +34,15 @@
 //! # Integration
 //! `y = [q; v]` of the 43-dof system with KKT forward dynamics and projection onto the weld
 //! manifold after every step ([`multibody::constraint`]), by one of
-//! - DOPRI5 at the scenario's tolerances (the default, [`DynamicOptions::from_scenario`]); the
-//!   joint dampers (b = 20 N m s/rad on segments of 0.01-0.1 kg m^2) make the problem stiff and
-//!   limit its step to ~2 ms by stability;
+//! - ROS34PW2, the adaptive Rosenbrock-W method of order 3(2), at `sim.implicit_rtol` and
+//!   `sim.implicit_atol` (the default, [`DynamicOptions::from_scenario`]), with the damping treated
+//!   implicitly as for ROS2 below and one stage operator kept for up to [`IMPLICIT_REUSE`] further
+//!   steps: 4.8e-7 m bar error against DOPRI5 at rtol 1e-11, 4.6x faster than DOPRI5 at 1e-9;
+//! - DOPRI5 at the scenario's tolerances; the joint dampers (b = 20 N m s/rad on segments of
+//!   0.01-0.1 kg m^2) make the problem stiff and limit its step to ~2 ms by stability;
 //! - RK4 at a fixed step (stable up to ~3 ms for the same reason);
 //! - ROS2 at a fixed step, with the damping treated implicitly (the stage solves are KKT systems
-//!   with mass matrix `M + g h D`): stable and second order at 10 ms, the fast option.
+//!   with mass matrix `M + g h D`): stable and second order at 10 ms.
 
 mod forcing;
 mod setup;
