@@ -294,25 +294,23 @@ fn bad_options_name_the_field() {
     );
 }
 
-/// Eqs. 6-7 on a ball joint past 90 deg of yaw: the right wrist at (10, 100, 20) deg, 23 deg past
-/// its 77 deg yaw stop, moving at (0.1, -0.2, 0.3) rad/s. The forcing's generalised torques on the
-/// wrist's angular velocity are `E^-T` times the analytic angle torques, stop included (the
-/// principal read-back, (-170, 80, -160) deg, gives torques tens of N m away).
+/// Eq. 7 on a ball joint past 90 deg of yaw: the right wrist at rest at (10, 100, 20) deg, 23 deg
+/// past its 77 deg yaw stop, with its eq. 6 bias at that posture (so the whole torque is the yaw
+/// stop's, whatever else acts on the bias error). The forcing's generalised torques on the wrist's
+/// angular velocity are `E^-T` times the analytic angle torques (the principal read-back,
+/// (-170, 80, -160) deg, gives torques hundreds of N m away and misses the yaw stop).
 #[test]
 fn ball_joint_torques_past_90_deg_of_yaw_are_the_analytic_eq_6_7() {
     // Round-off of the read-back and of E^-T at cos(yaw) = -0.17 on torques of ~100 N m.
     const TOL_TORQUE: f64 = 1e-9;
-    let scn = scenario();
+    let x = [10f64.to_radians(), 100f64.to_radians(), 20f64.to_radians()];
+    let mut scn = scenario();
+    let ji = scn.astronaut.joint_index("r_wrist").unwrap();
+    scn.astronaut.joints[ji].bias = x.to_vec();
     let astro = Astronaut::from_scenario(&scn, BallJoints::Quaternion, true).unwrap();
     let model = &astro.model;
-    let ji = astro
-        .joints
-        .iter()
-        .position(|j| j.name == "r_wrist")
-        .unwrap();
     let (wrist, spec) = (&astro.joints[ji], &scn.astronaut.joints[ji]);
-    let x = [10f64.to_radians(), 100f64.to_radians(), 20f64.to_radians()];
-    let rate = [0.1, -0.2, 0.3];
+    let rate = [0.0; 3];
     assert!(x[1] > spec.limits[1].1, "yaw is past the stop");
     let mut angles = astro.initial_angles();
     let mut rates = DVector::zeros(angles.len());
