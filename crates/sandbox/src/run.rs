@@ -1,5 +1,6 @@
 //! `sandbox` (default run) and `sandbox run`: run a scenario on an engine, print
-//! the published comparison and write `trajectory.csv`, `torques.csv`, `summary.json` and the plots.
+//! the published comparison and write `trajectory.csv`, `torques.csv`, `summary.json`, the 3D
+//! replay `replay.html` and the plots.
 //!
 //! An engine is one variant of [`EngineKind`]; each produces an [`engines::EngineRun`] (the
 //! engine-neutral [`report::RunSeries`] plus its CSV tables), so the report, the plots and the files
@@ -14,8 +15,9 @@ use scenario::{Coupling, EngineKind, IntegratorKind};
 
 use crate::cli;
 use crate::inputs::{
-    budget_constants, load_published, load_scenario, orbit_summary, DEFAULT_DYNAMIC_OUT,
-    DEFAULT_OUT, DEFAULT_PUBLISHED, DEFAULT_SCENARIO,
+    budget_constants, load_published, load_scenario, orbit_summary, CALIBRATED_DYNAMIC,
+    CALIBRATED_KINEMATIC, CALIBRATED_SCENARIO, DEFAULT_DYNAMIC_OUT, DEFAULT_OUT, DEFAULT_PUBLISHED,
+    DEFAULT_SCENARIO,
 };
 use crate::output::OutputDir;
 
@@ -58,6 +60,10 @@ pub struct RunArgs {
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Another scenario (e.g. a calibrated variant) run the same way and shown as a further column
+    /// of the published table, labelled by its file name (repeatable).
+    #[arg(long = "column", value_name = "FILE")]
+    pub columns: Vec<PathBuf>,
 }
 
 impl Default for RunArgs {
@@ -75,6 +81,7 @@ impl Default for RunArgs {
             out: DEFAULT_OUT.into(),
             published: DEFAULT_PUBLISHED.into(),
             no_plots: false,
+            columns: Vec::new(),
         }
     }
 }
@@ -173,6 +180,26 @@ pub fn run(args: RunArgs) -> Result<()> {
         summary_damped = Some(sum);
     }
 
+    // Further scenarios (calibrated variants) as further columns, in the same coupling.
+    let mut column_summaries = Vec::new();
+    for path in &args.columns {
+        let col = load_scenario(path, &[])?;
+        let label = path
+            .file_stem()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| col.origin.clone());
+        let r = engines::simulate(args.engine, &col.scenario, &col.origin, &opts, &mut |_| {})
+            .with_context(|| format!("the column scenario {}", col.origin))?;
+        let mut sum = r
+            .series
+            .summarize()
+            .with_context(|| format!("summarising {}", col.origin))?;
+        sum.orbit = summary.orbit.clone();
+        let c = report::compare(&published, &sum, &budget_constants(&col.scenario))?;
+        comparison.add_column(&label, &c);
+        column_summaries.push(serde_json::json!({ "scenario": col.origin, "summary": sum }));
+    }
+
     let _ =
         writeln!(text,
         "STS-49 capture: {} engine, {} coupling, scenario {} ({:.2} s simulated in {:.3} s wall)",
@@ -216,6 +243,24 @@ pub fn run(args: RunArgs) -> Result<()> {
             "hand force (dynamic coupling): mean commanded F_Hn {commanded:.2} N, mean force the bar \
              receives along the push {received:.2} N (the rest moves the astronaut's own body)"
         );
+        let groups = report::JointGroups::from_astronaut(&s.astronaut);
+        if let Some(a) = report::ActuationSummary::from_trajectory(&engine_run.trajectory, &groups)
+        {
+            let _ = writeln!(
+                text,
+                "actuation over force-carrying contact ({} samples): received / commanded {:.3}, \
+                 RMS |received - commanded| {:.2} N; arm extension {:.3} -> max {:.3} m (R {:.2} m); \
+                 lower body and torso within {:.2} deg ({})",
+                a.samples_in_contact,
+                a.received_over_commanded,
+                a.rms_error,
+                a.e_initial,
+                a.e_max,
+                s.hand.reach,
+                a.lower_body_max_deviation.to_degrees(),
+                a.lower_body_max_dof
+            );
+        }
     }
     emit(&text)?;
     text.clear();
@@ -231,6 +276,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         "overrides": args.set,
         "summary": summary,
         "summary_damped_hand_law": summary_damped,
+        "summary_columns": column_summaries,
         "comparison": comparison,
         "samples": engine_run.trajectory.samples.len(),
         "diagnostics": engine_run.diagnostics,
@@ -239,6 +285,13 @@ pub fn run(args: RunArgs) -> Result<()> {
         "summary.json",
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
+    let label = format!(
+        "{} engine, {} coupling ({})",
+        summary.engine,
+        summary.coupling,
+        out.path().display()
+    );
+    crate::replay::write_for_run(&out, &label, s, &engine_run.trajectory)?;
     if !args.no_plots {
         crate::plots_sts49::write_all(
             &engine_run.series,
@@ -250,7 +303,7 @@ pub fn run(args: RunArgs) -> Result<()> {
     let _ = writeln!(text);
     let _ = writeln!(
         text,
-        "wrote {}/ (trajectory.csv{}, summary.json{})",
+        "wrote {}/ (trajectory.csv{}, summary.json, replay.html{})",
         out.path().display(),
         if engine_run.torques_csv.is_some() {
             ", torques.csv"
@@ -268,8 +321,19 @@ pub fn run(args: RunArgs) -> Result<()> {
 
 /// `cargo run --release -p sandbox` with no arguments.
 pub fn default_run() -> Result<()> {
-    // The paper's method first (kinematic coupling, reference engine), with the published table.
-    run(RunArgs::default())?;
+    // The paper's method first (kinematic coupling, reference engine), with the published table;
+    // the calibrated variants of this coupling (`sandbox calibrate`) are further columns.
+    let shipped = |names: &[&str]| -> Vec<PathBuf> {
+        names
+            .iter()
+            .map(PathBuf::from)
+            .filter(|p| p.exists())
+            .collect()
+    };
+    run(RunArgs {
+        columns: shipped(&[CALIBRATED_SCENARIO, CALIBRATED_KINEMATIC]),
+        ..RunArgs::default()
+    })?;
     // The two-way dynamic coupling of docs/model.md on the same scenario: what none of the published
     // work did (the body's inertia and passive stiffness act on the bar; the force the bar actually
     // receives is reported beside the commanded push).
@@ -277,6 +341,7 @@ pub fn default_run() -> Result<()> {
     run(RunArgs {
         coupling: Some(Coupling::Dynamic),
         out: DEFAULT_DYNAMIC_OUT.into(),
+        columns: shipped(&[CALIBRATED_DYNAMIC]),
         ..RunArgs::default()
     })?;
     // The same scenario on rapier beside the reference: `sandbox compare`.

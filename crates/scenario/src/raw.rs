@@ -111,6 +111,9 @@ pub struct RawHand {
     pub c_p: Quantity<f64>,
     pub c_d: Quantity<f64>,
     pub c_d_sign: Quantity<f64>,
+    /// Optional (absent: 0 s, eq. 4 as printed): the push ramps up linearly over this time.
+    #[serde(default)]
+    pub push_ramp_time: Option<Quantity<f64>>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -133,6 +136,8 @@ pub struct RawMassProperties {
     pub pelvis: RawMassRow,
     pub upper_leg: RawMassRow,
     pub lower_leg: RawMassRow,
+    /// The right foot (with its boot): not in Table 1, an estimate with its source.
+    pub foot: RawMassRow,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -156,6 +161,8 @@ pub struct RawAnthropometry {
     pub trunk_com: Quantity<[f64; 3]>,
     pub head_com: Quantity<[f64; 3]>,
     pub plss_com: Quantity<[f64; 3]>,
+    /// The right foot's centre of mass in its frame at the right ankle centre.
+    pub foot_com: Quantity<[f64; 3]>,
 }
 
 /// One joint type of Table 1. Sided joints (all but the sacroiliac) carry `*_right` and `*_left`;
@@ -188,6 +195,12 @@ pub struct RawAstronaut {
     /// Optional posture-rule weights per joint type (absent: 1 for every joint).
     #[serde(default)]
     pub posture_weights: Option<Quantity<BTreeMap<String, f64>>>,
+    /// Optional muscle feed-forward fraction per joint type (absent: 0 for every joint).
+    #[serde(default)]
+    pub muscle_feed_forward: Option<Quantity<BTreeMap<String, f64>>>,
+    /// Optional margin of the hard joint limit beyond the eq. 7 stop onset (absent: no hard limit).
+    #[serde(default)]
+    pub hard_limit_margin: Option<Quantity<f64>>,
     pub joints: BTreeMap<String, RawJoint>,
 }
 
@@ -195,6 +208,9 @@ pub struct RawAstronaut {
 #[serde(deny_unknown_fields)]
 pub struct RawInitial {
     pub gap: Quantity<f64>,
+    /// Optional gap of the dynamic coupling (absent: `gap`).
+    #[serde(default)]
+    pub gap_dynamic: Option<Quantity<f64>>,
     pub satellite_velocity: Quantity<[f64; 3]>,
     pub satellite_transverse_rates: Quantity<[f64; 2]>,
     pub bar_velocity: Quantity<[f64; 3]>,
