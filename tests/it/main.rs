@@ -1,5 +1,6 @@
 //! Workspace integration tests: one binary, one module per concern.
 mod architecture;
+mod bad_input;
 mod capture;
 mod rapier;
 mod scenario;

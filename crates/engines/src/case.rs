@@ -15,6 +15,10 @@ pub struct CaseSetup {
     /// The scenario text with the study's fixed overrides applied.
     pub base_text: String,
     pub capture: CaptureParams,
+    /// Wall-clock budget of one case (the study's `case_timeout`, or `sandbox sweep
+    /// --case-timeout`): the engines check it before every step and a case past it fails with
+    /// a message saying so. `None`: no limit beyond the engines' step budgets.
+    pub case_timeout: Option<std::time::Duration>,
 }
 
 /// Format a value for `scenario::apply_overrides` (Rust's shortest round-trip form, so the JSON
@@ -33,7 +37,7 @@ impl CaseSetup {
         scenario_text: String,
         capture: CaptureParams,
     ) -> Result<Self> {
-        let setup = Self::from_parts(
+        let mut setup = Self::from_parts(
             study.engine,
             study.coupling,
             origin,
@@ -41,6 +45,7 @@ impl CaseSetup {
             study.overrides.clone(),
             capture,
         )?;
+        setup.case_timeout = study.case_timeout;
         for (i, p) in study.parameters.iter().enumerate() {
             let path = &p.path;
             let v = scenario::get_value(&setup.base_text, path)
@@ -74,6 +79,7 @@ impl CaseSetup {
             origin: origin.to_string(),
             base_text,
             capture,
+            case_timeout: None,
         })
     }
 
@@ -90,8 +96,20 @@ impl CaseSetup {
 
     /// Runs one case: its scenario on the setup's engine and coupling, reduced to the outcome.
     pub fn run_case(&self, spec: &CaseSpec) -> Result<CaseOutcome, String> {
+        let deadline = self
+            .case_timeout
+            .and_then(|d| std::time::Instant::now().checked_add(d));
         let s = self.scenario_for(spec)?;
-        let trajectory = sweep_trajectory(self.engine, self.coupling, &s)?;
+        let trajectory = sweep_trajectory_within(self.engine, self.coupling, &s, deadline)
+            .map_err(
+                |e| match (e.contains("wall-clock budget"), self.case_timeout) {
+                    (true, Some(d)) => format!(
+                        "case timed out: {e} (case_timeout = {} s, docs/limits.md)",
+                        d.as_secs_f64()
+                    ),
+                    _ => e,
+                },
+            )?;
         let rows = studies::trajectory::rows_from_trajectory(
             &trajectory,
             &s.satellite.ring.normal_body.into_inner(),
@@ -116,16 +134,30 @@ pub fn sweep_trajectory(
     coupling: Coupling,
     s: &Scenario,
 ) -> Result<Trajectory, String> {
+    sweep_trajectory_within(engine, coupling, s, None)
+}
+
+/// [`sweep_trajectory`] with a wall-clock deadline that every engine checks before each step
+/// (the run then fails with a message containing "wall-clock budget"). A run that ends before
+/// the deadline gives the same bits as [`sweep_trajectory`].
+pub fn sweep_trajectory_within(
+    engine: EngineKind,
+    coupling: Coupling,
+    s: &Scenario,
+    deadline: Option<std::time::Instant>,
+) -> Result<Trajectory, String> {
     match (engine, coupling) {
         (EngineKind::Reference, Coupling::Kinematic) => {
             let mut settings = reference_engine::kinematic::KinematicSettings::from_scenario(s);
             settings.posture = false;
+            settings.deadline = deadline;
             let run = reference_engine::kinematic::run(s, &settings, &mut |_| {})
                 .map_err(|e| e.to_string())?;
             Ok(run.trajectory())
         }
         (EngineKind::Reference, Coupling::Dynamic) => {
-            let opts = reference_engine::dynamic::DynamicOptions::from_scenario(s);
+            let mut opts = reference_engine::dynamic::DynamicOptions::from_scenario(s);
+            opts.deadline = deadline;
             reference_engine::dynamic::simulate(s, &opts)
                 .map(|run| run.trajectory)
                 .map_err(|e| e.to_string())
@@ -134,7 +166,7 @@ pub fn sweep_trajectory(
             let mut opts = rapier_engine::RapierOptions::for_coupling(coupling);
             opts.posture = false;
             opts.check_sizes(s).map_err(|e| e.to_string())?;
-            rapier_engine::run(s, &opts)
+            rapier_engine::run_within(s, &opts, deadline)
                 .map(|run| run.trajectory)
                 .map_err(|e| e.to_string())
         }

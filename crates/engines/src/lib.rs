@@ -8,7 +8,7 @@ pub mod reference;
 pub mod run;
 pub mod torques;
 
-pub use case::{sweep_trajectory, CaseSetup};
+pub use case::{sweep_trajectory, sweep_trajectory_within, CaseSetup};
 pub use run::{extra_series, trajectory_csv, EngineRun, ExtraSeries, SimOptions};
 pub use torques::{attach_torques, inverse_dynamics_pass};
 

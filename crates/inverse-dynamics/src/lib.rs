@@ -3,7 +3,10 @@
 pub mod motion;
 pub mod solver;
 
-pub use motion::{differentiate, motion_from_trajectory, parse_motion_csv, Motion, MotionError};
+pub use motion::{
+    differentiate, motion_from_trajectory, motion_from_trajectory_csv, parse_motion_csv, Motion,
+    MotionError,
+};
 pub use solver::{InverseDynamics, Mode, TorqueHistory, TorqueSample};
 
 use serde_json::Value;
@@ -25,6 +28,17 @@ pub enum IdError {
     SingularLoop {
         /// Time of the sample.
         t: f64,
+    },
+    /// An input of the pass (joint angle, rate, acceleration, palm load) or its result is NaN or
+    /// infinite.
+    #[error("t = {t} s: {quantity} is {value}")]
+    NonFinite {
+        /// Time of the sample.
+        t: f64,
+        /// Which quantity, by dof name.
+        quantity: String,
+        /// Its value.
+        value: f64,
     },
 }
 

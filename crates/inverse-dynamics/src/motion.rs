@@ -45,6 +45,19 @@ pub enum MotionError {
     /// Too few samples, or a bad time axis.
     #[error("motion: {0}")]
     Time(String),
+    /// A trajectory CSV that does not parse.
+    #[error(transparent)]
+    Trajectory(#[from] task_physics::trajectory::TrajectoryError),
+    /// A trajectory CSV cell that parses but is NaN, infinite or out of its domain.
+    #[error("trajectory csv line {line}, column `{column}`: {problem}")]
+    TrajectoryCell {
+        /// 1-based line.
+        line: usize,
+        /// Column name (`q.l_ankle.roll`, `hand.push.x`, ...).
+        column: String,
+        /// What is wrong.
+        problem: String,
+    },
 }
 
 /// A motion: per sample, time, anatomical angles (rad), rates (rad/s), accelerations (rad/s^2) and,
@@ -153,6 +166,9 @@ pub const MAX_ANGLE_DEG: f64 = 720.0;
 pub const MAX_RATE_DEG_S: f64 = 1e6;
 /// Largest |joint acceleration| a motion CSV may hold, deg/s^2.
 pub const MAX_ACCEL_DEG_S2: f64 = 1e9;
+/// Largest |hand force component| a trajectory CSV may hold, N (the STS-49 push is about 30 N;
+/// beyond this the value is an overflow, not a push).
+pub const MAX_HAND_FORCE_N: f64 = 1e7;
 
 /// A cell as echoed in an error: at most 40 characters.
 fn cut(c: &str) -> String {
@@ -304,4 +320,69 @@ pub fn motion_from_trajectory(traj: &Trajectory) -> Motion {
         }
     }
     m
+}
+
+/// The motion and palm loads of a trajectory CSV written by `sandbox run` (see
+/// [`motion_from_trajectory`]), with every value the pass reads checked first: the time and the
+/// joint angles, rates and accelerations finite and within the motion-CSV limits
+/// ([`MAX_ANGLE_DEG`], [`MAX_RATE_DEG_S`], [`MAX_ACCEL_DEG_S2`], converted to radians), the hand
+/// forces finite and within [`MAX_HAND_FORCE_N`]. An error names the line and the column.
+pub fn motion_from_trajectory_csv(text: &str) -> Result<Motion, MotionError> {
+    let traj = Trajectory::read_csv(text)?;
+    // The line of each sample: the records after the header, read as `read_csv` reads them.
+    let lines: Vec<usize> = task_physics::trajectory::csv_records(text, false)
+        .filter_map(Result::ok)
+        .map(|(line, _)| line)
+        .skip(1)
+        .collect();
+    let deg = std::f64::consts::PI / 180.0;
+    for (k, s) in traj.samples.iter().enumerate() {
+        let line = lines.get(k).copied().unwrap_or(k + 2);
+        let bad = |column: String, problem: String| MotionError::TrajectoryCell {
+            line,
+            column,
+            problem,
+        };
+        if !s.t.is_finite() {
+            return Err(bad("t".into(), format!("{} is not finite", s.t)));
+        }
+        let joint_sets = [
+            ("q", &s.q, MAX_ANGLE_DEG * deg, "rad"),
+            ("qd", &s.qd, MAX_RATE_DEG_S * deg, "rad/s"),
+            ("qdd", &s.qdd, MAX_ACCEL_DEG_S2 * deg, "rad/s^2"),
+        ];
+        for (prefix, values, limit, unit) in joint_sets {
+            for (d, &v) in traj.dof_names.iter().zip(values.iter()) {
+                if !v.is_finite() {
+                    return Err(bad(format!("{prefix}.{d}"), format!("{v} is not finite")));
+                }
+                if v.abs() > limit {
+                    return Err(bad(
+                        format!("{prefix}.{d}"),
+                        format!("{v:e} {unit} is outside +-{limit:e} {unit}"),
+                    ));
+                }
+            }
+        }
+        let forces = [
+            ("push", &s.hand.push),
+            ("left", &s.hand.left),
+            ("right", &s.hand.right),
+        ];
+        for (name, f) in forces {
+            for (axis, &v) in ["x", "y", "z"].iter().zip(f.iter()) {
+                let column = format!("hand.{name}_{axis}");
+                if !v.is_finite() {
+                    return Err(bad(column, format!("{v} is not finite")));
+                }
+                if v.abs() > MAX_HAND_FORCE_N {
+                    return Err(bad(
+                        column,
+                        format!("{v:e} N is outside +-{MAX_HAND_FORCE_N:e} N"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(motion_from_trajectory(&traj))
 }

@@ -7,7 +7,7 @@ use multibody::jacobian::{frame_jacobian, Jacobian};
 use multibody::kinematics::frame_placement;
 use multibody::rnea::rnea;
 use multibody::{SpatialForce, Workspace};
-use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix6, Vector3, Vector6, SVD};
 
 /// What the pass solves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,6 +56,17 @@ pub struct InverseDynamics {
 
 /// Loop-resolution condition number beyond which the right-boot Jacobian counts as rank-deficient.
 const MAX_LOOP_CONDITION: f64 = 1e12;
+
+/// Iteration limit of the 6 x 6 SVD that measures the loop's conditioning (its tolerance is 5 eps,
+/// as in nalgebra's `svd`, which has no limit). A finite symmetric 6 x 6 matrix converges in a few
+/// tens of iterations; the inputs are checked finite first, so the limit only bounds what a
+/// pathological matrix could cost. Past it the loop counts as unresolvable.
+pub const SVD_MAX_ITERATIONS: usize = 1000;
+
+/// The first non-finite entry of `v` as `(index, value)`.
+fn first_non_finite(v: &DVector<f64>) -> Option<(usize, f64)> {
+    v.iter().position(|x| !x.is_finite()).map(|i| (i, v[i]))
+}
 
 impl InverseDynamics {
     /// A solver for the scenario's astronaut, ball joints modelled as `balls` (the results are the same
@@ -114,6 +125,29 @@ impl InverseDynamics {
         mode: Mode,
     ) -> Result<TorqueSample, IdError> {
         let a = &self.astronaut;
+        for (what, v) in [("angle", angles), ("rate", rates), ("acceleration", accels)] {
+            if let Some((i, value)) = first_non_finite(v) {
+                return Err(IdError::NonFinite {
+                    t,
+                    quantity: format!(
+                        "{what} of `{}`",
+                        a.angle_names.get(i).map_or("?", |n| n.as_str())
+                    ),
+                    value,
+                });
+            }
+        }
+        if let Some(loads) = palm_loads {
+            for (side, f) in ["left", "right"].iter().zip(loads) {
+                if let Some(value) = f.iter().copied().find(|x| !x.is_finite()) {
+                    return Err(IdError::NonFinite {
+                        t,
+                        quantity: format!("{side} palm load"),
+                        value,
+                    });
+                }
+            }
+        }
         let m = &a.model;
         let q = a.q_from_angles(angles);
         let v = a.v_from_angle_rates(angles, rates);
@@ -148,7 +182,8 @@ impl InverseDynamics {
             let jw = DMatrix::from_fn(6, j.ncols(), |r, c| j[(r, c)] * self.weights[c]);
             let lhs: Matrix6<f64> = Matrix6::from_fn(|r, c| jw.row(r).dot(&j.row(c)));
             let rhs: Vector6<f64> = Vector6::from_fn(|r, _| jw.row(r).dot(&tau0.transpose()));
-            let svd = lhs.svd(false, false);
+            let svd = SVD::try_new(lhs, false, false, 5.0 * f64::EPSILON, SVD_MAX_ITERATIONS)
+                .ok_or(IdError::SingularLoop { t })?;
             let cond = svd.singular_values.max() / svd.singular_values.min();
             if !cond.is_finite() || cond > MAX_LOOP_CONDITION {
                 return Err(IdError::SingularLoop { t });
@@ -172,6 +207,16 @@ impl InverseDynamics {
         } else {
             tau0
         };
+        if let Some((i, value)) = first_non_finite(&tau) {
+            return Err(IdError::NonFinite {
+                t,
+                quantity: format!(
+                    "torque of `{}` (the motion is beyond what the model can resolve)",
+                    a.angle_names.get(i).map_or("?", |n| n.as_str())
+                ),
+                value,
+            });
+        }
         Ok(TorqueSample {
             t,
             tau,

@@ -38,6 +38,51 @@ pub use dopri5::{Dopri5, Dopri5Workspace, OutputMode};
 pub use rk4::{Rk4, Rk4Workspace};
 pub use ros2::{LinearlyImplicit, Ros2, Ros2Workspace};
 
+/// Limits on the work of one integration, on top of an integrator's own settings: a step budget
+/// and a cooperative wall-clock deadline. Both are checked before every step (accepted or
+/// rejected), so a run stops within one step of either; a run that stays inside them gives the
+/// same bits as without them. The `*_within` methods ([`Rk4::integrate_within`],
+/// [`Dopri5::integrate_within`], [`Ros2::integrate_within`]) take one; `integrate` is
+/// `integrate_within` with [`Budget::UNLIMITED`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Budget {
+    /// Largest number of steps (accepted plus rejected) this call may take.
+    pub max_steps: Option<usize>,
+    /// Wall-clock instant after which the call stops with [`IntegrateError::DeadlinePassed`].
+    pub deadline: Option<std::time::Instant>,
+}
+
+impl Budget {
+    /// No limit beyond the integrator's own settings.
+    pub const UNLIMITED: Budget = Budget {
+        max_steps: None,
+        deadline: None,
+    };
+
+    /// Errors when `steps` steps are already spent or the deadline has passed (at time `t`).
+    pub fn check(&self, t: f64, steps: usize) -> Result<(), IntegrateError> {
+        if let Some(max) = self.max_steps {
+            if steps >= max {
+                return Err(IntegrateError::TooManySteps { t, steps });
+            }
+        }
+        if let Some(deadline) = self.deadline {
+            if std::time::Instant::now() >= deadline {
+                return Err(IntegrateError::DeadlinePassed { t, steps });
+            }
+        }
+        Ok(())
+    }
+
+    /// The budget left after `steps` steps were spent (the deadline is unchanged).
+    pub fn after(&self, steps: usize) -> Budget {
+        Budget {
+            max_steps: self.max_steps.map(|m| m.saturating_sub(steps)),
+            deadline: self.deadline,
+        }
+    }
+}
+
 /// An ODE `y' = f(t, y)` on a flat state vector, optionally constrained to a manifold.
 pub trait OdeSystem {
     /// Length of the state vector.
@@ -102,6 +147,28 @@ pub enum IntegrateError {
         /// Time (s) of the last good state.
         t: f64,
     },
+    /// One component of the state (`derivative` false) or of its derivative (`derivative` true)
+    /// became NaN or infinite; `t` is the time of the last good state. The system names the
+    /// component (see `index`).
+    #[error("{} component {index} became {value} at t = {t} s", if *derivative { "the derivative's" } else { "the state's" })]
+    NonFiniteComponent {
+        /// Time (s) of the last good state.
+        t: f64,
+        /// Index of the first non-finite component in the state vector.
+        index: usize,
+        /// Its value (NaN or an infinity).
+        value: f64,
+        /// `true` when it is the derivative's component, `false` the state's.
+        derivative: bool,
+    },
+    /// The wall-clock deadline of the [`Budget`] passed.
+    #[error("stopped at t = {t} s after {steps} steps: the wall-clock budget is spent")]
+    DeadlinePassed {
+        /// Time (s) reached.
+        t: f64,
+        /// Steps taken.
+        steps: usize,
+    },
     /// The adaptive step fell below the minimum step.
     #[error("step size {h} s fell below the minimum at t = {t} s (stiff or singular system)")]
     StepTooSmall {
@@ -159,4 +226,23 @@ fn check_inputs(dim: usize, y_len: usize, t0: f64, t_out: &[f64]) -> Result<(), 
 /// `true` when every entry is finite.
 fn all_finite(y: &[f64]) -> bool {
     y.iter().all(|v| v.is_finite())
+}
+
+/// [`IntegrateError::NonFiniteComponent`] for the first non-finite entry of `y` (the state) or,
+/// when `y` is finite, of `dydt` (its derivative); `None` when both are finite.
+fn non_finite(t: f64, y: &[f64], dydt: &[f64]) -> Option<IntegrateError> {
+    if all_finite(y) && all_finite(dydt) {
+        return None;
+    }
+    let find = |v: &[f64], derivative: bool| {
+        v.iter()
+            .position(|x| !x.is_finite())
+            .map(|index| IntegrateError::NonFiniteComponent {
+                t,
+                index,
+                value: v[index],
+                derivative,
+            })
+    };
+    find(y, false).or_else(|| find(dydt, true))
 }

@@ -255,7 +255,9 @@ fn blow_up_is_reported_with_its_time() {
         .integrate(&mut BlowUp, &mut ws, 0.0, &mut y, &[2.0], |_, _, _| {})
         .unwrap_err();
     match err {
-        IntegrateError::StepTooSmall { t, .. } | IntegrateError::NonFinite { t } => {
+        IntegrateError::StepTooSmall { t, .. }
+        | IntegrateError::NonFinite { t }
+        | IntegrateError::NonFiniteComponent { t, .. } => {
             assert!((t - 1.0).abs() < 1e-3, "stopped at t = {t}");
         }
         other => panic!("unexpected error {other}"),

@@ -26,6 +26,12 @@ pub enum EngineError {
         /// Its value.
         value: f64,
     },
+    /// The wall-clock deadline of [`crate::sim::run_within`] passed.
+    #[error("stopped at t = {time} s: the wall-clock budget of the run is spent")]
+    DeadlinePassed {
+        /// Simulation time reached, s.
+        time: f64,
+    },
     /// A size the run would allocate or step through is beyond its limit.
     #[error("`{field}` = {value}: {problem}")]
     TooLarge {

@@ -13,4 +13,4 @@ pub mod sim;
 pub mod task;
 
 pub use options::{ContactGeometry, ExtensionSource, RapierOptions};
-pub use sim::{run, RapierRun};
+pub use sim::{run, run_within, RapierRun};

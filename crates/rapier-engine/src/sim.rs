@@ -18,6 +18,8 @@
 //! parry onto the faceted ring. With [`ContactGeometry::Analytic`] the law runs every step on the
 //! exact circle.
 
+use std::time::Instant;
+
 use nalgebra::{DVector, Isometry3, Matrix3, Point3, Vector3};
 use rapier3d_f64::dynamics::{
     FixedJointBuilder, GenericJoint, ImpulseJointHandle, MassProperties, RigidBodyBuilder,
@@ -331,15 +333,61 @@ fn sample(
     }
 }
 
-fn check_finite(time: f64, quantity: &str, v: f64) -> Result<(), EngineError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(EngineError::Diverged {
+/// Every component of a body's pose and twist finite, or [`EngineError::Diverged`] naming the
+/// first one that is not (e.g. `bar velocity.y`).
+fn check_motion(time: f64, body: &str, m: &BodyMotion) -> Result<(), EngineError> {
+    let q = m.pose.rotation.quaternion();
+    let t = &m.pose.translation.vector;
+    let named: [(&str, f64); 13] = [
+        ("position.x", t.x),
+        ("position.y", t.y),
+        ("position.z", t.z),
+        ("orientation.w", q.w),
+        ("orientation.i", q.i),
+        ("orientation.j", q.j),
+        ("orientation.k", q.k),
+        ("velocity.x", m.velocity.x),
+        ("velocity.y", m.velocity.y),
+        ("velocity.z", m.velocity.z),
+        ("omega.x", m.omega.x),
+        ("omega.y", m.omega.y),
+        ("omega.z", m.omega.z),
+    ];
+    match named.iter().find(|(_, v)| !v.is_finite()) {
+        None => Ok(()),
+        Some((what, value)) => Err(EngineError::Diverged {
             time,
-            quantity: quantity.to_string(),
-            value: v,
-        })
+            quantity: format!("{body} {what}"),
+            value: *value,
+        }),
+    }
+}
+
+/// The task forces finite (the hand push and each side's contact force), or
+/// [`EngineError::Diverged`] naming the first that is not.
+fn check_forces(time: f64, f: &TaskForces) -> Result<(), EngineError> {
+    let named = [
+        ("hand push force", f.hand.total_force()),
+        ("left contact force", f.left.force),
+        ("right contact force", f.right.force),
+    ];
+    for (what, v) in named {
+        if let Some(value) = v.iter().copied().find(|x| !x.is_finite()) {
+            return Err(EngineError::Diverged {
+                time,
+                quantity: what.to_string(),
+                value,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// [`EngineError::DeadlinePassed`] once `deadline` has passed.
+fn check_deadline(time: f64, deadline: Option<Instant>) -> Result<(), EngineError> {
+    match deadline {
+        Some(d) if Instant::now() >= d => Err(EngineError::DeadlinePassed { time }),
+        _ => Ok(()),
     }
 }
 
@@ -356,6 +404,17 @@ fn new_world(options: &RapierOptions) -> PhysicsWorld {
 
 /// Runs the scenario on rapier with `options`.
 pub fn run(scenario: &Scenario, options: &RapierOptions) -> Result<RapierRun, EngineError> {
+    run_within(scenario, options, None)
+}
+
+/// [`run`] with a wall-clock deadline, checked before every step: past it the run ends with
+/// [`EngineError::DeadlinePassed`] (a sweep's per-case budget). A run that ends before the
+/// deadline gives the same bits as [`run`].
+pub fn run_within(
+    scenario: &Scenario,
+    options: &RapierOptions,
+    deadline: Option<Instant>,
+) -> Result<RapierRun, EngineError> {
     options.validate()?;
     let assembly = match options.coupling {
         Coupling::Kinematic => Assembly::SpringEnergy,
@@ -363,8 +422,8 @@ pub fn run(scenario: &Scenario, options: &RapierOptions) -> Result<RapierRun, En
     };
     let (init, solver) = initial_state(scenario, assembly)?;
     match options.coupling {
-        Coupling::Kinematic => run_kinematic(scenario, options, init, solver),
-        Coupling::Dynamic => run_dynamic(scenario, options, init, solver),
+        Coupling::Kinematic => run_kinematic(scenario, options, init, solver, deadline),
+        Coupling::Dynamic => run_dynamic(scenario, options, init, solver, deadline),
     }
 }
 
@@ -380,6 +439,7 @@ fn run_kinematic(
     options: &RapierOptions,
     init: InitialState,
     mut solver: PostureSolver,
+    deadline: Option<Instant>,
 ) -> Result<RapierRun, EngineError> {
     let mut world = new_world(options);
     let tb = add_task_bodies(&mut world, scenario, &init, options);
@@ -401,8 +461,9 @@ fn run_kinematic(
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
         let sat = motion(&world.bodies, tb.satellite);
-        check_finite(time, "bar x", bar.pose.translation.x)?;
-        check_finite(time, "satellite spin", sat.omega.x)?;
+        check_deadline(time, deadline)?;
+        check_motion(time, "bar", &bar)?;
+        check_motion(time, "satellite", &sat)?;
         let output = step % every == 0 || step == n_steps;
         // With `ExtensionSource::Posture` the shoulder midpoint comes from the posture solved at
         // each output instant and moves on with its velocity in between: the error is at most
@@ -436,6 +497,7 @@ fn run_kinematic(
             gate = [false, false];
         }
         let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
+        check_forces(time, &f)?;
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
         }
@@ -567,6 +629,7 @@ fn run_dynamic(
     options: &RapierOptions,
     init: InitialState,
     _solver: PostureSolver,
+    deadline: Option<Instant>,
 ) -> Result<RapierRun, EngineError> {
     let mut world = new_world(options);
     let tb = add_task_bodies(&mut world, scenario, &init, options);
@@ -697,8 +760,9 @@ fn run_dynamic(
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
         let sat = motion(&world.bodies, tb.satellite);
-        check_finite(time, "bar x", bar.pose.translation.x)?;
-        check_finite(time, "satellite spin", sat.omega.x)?;
+        check_deadline(time, deadline)?;
+        check_motion(time, "bar", &bar)?;
+        check_motion(time, "satellite", &sat)?;
         if let Some((i, f_contact, v_before)) = pending.take() {
             // rapier's step: v+ = v + dt (F_ext + F_joints) / m, so the welds' force is exact.
             let received = scenario.bar.mass * (bar.velocity - v_before) / options.dt - f_contact;
@@ -712,6 +776,7 @@ fn run_dynamic(
         let (mid, mid_v) = shoulder_midpoint(&world, &parts);
         let (radius, gate, diff) = ring_geometry(scenario, &world, &tb, options, &bar, &sat);
         let f = gated_forces(scenario, &bar, &sat, &mid, &mid_v, radius, gate);
+        check_forces(time, &f)?;
         if f.left.in_contact || f.right.in_contact {
             max_diff = max_diff.max(diff);
         }

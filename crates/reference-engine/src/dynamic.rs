@@ -50,8 +50,8 @@ use multibody::constraint::{
     Baumgarte, ConstrainedSystem, ConstraintError, Projection, ProjectionStats,
 };
 use multibody::integrator::{
-    Dopri5, Dopri5Workspace, IntegrateError, OutputMode, Rk4, Rk4Workspace, Ros2, Ros2Workspace,
-    Stats,
+    Budget, Dopri5, Dopri5Workspace, IntegrateError, OutputMode, Rk4, Rk4Workspace, Ros2,
+    Ros2Workspace, Stats,
 };
 use multibody::ModelError;
 use nalgebra::Vector3;
@@ -97,7 +97,18 @@ pub struct DynamicOptions {
     pub baumgarte: Baumgarte,
     /// Projection onto the weld manifold after each accepted step.
     pub projection: Projection,
+    /// Wall-clock deadline, checked before every integrator step: past it the run ends with
+    /// [`DynamicError::DeadlinePassed`] (a sweep's per-case budget).
+    pub deadline: Option<std::time::Instant>,
 }
+
+/// Step budget of one run of the dynamic coupling (accepted plus rejected steps, any integrator).
+/// The default 8 s run takes 4393 DOPRI5 steps (4318 accepted, 75 rejected: the dampers hold the
+/// step near 2 ms), 2700 RK4 steps at 3 ms or 800 ROS2 steps at 10 ms; 50 000 is eleven times the
+/// default and, at 0.6 ms per step (measured on a loaded 2-core machine), ends a run that has gone
+/// stiff or runaway within about 30 s. A fixed-step run that would need more is refused before
+/// its first step.
+pub const MAX_STEPS: usize = 50_000;
 
 impl DynamicOptions {
     /// The scenario's integrator, tolerances, duration and output interval; Baumgarte off,
@@ -117,6 +128,7 @@ impl DynamicOptions {
             output_interval: scn.sim.output_interval,
             baumgarte: Baumgarte::OFF,
             projection: Projection::default(),
+            deadline: None,
         }
     }
 }
@@ -144,6 +156,31 @@ pub enum DynamicError {
         source: IntegrateError,
         /// The constrained system's error that produced it, if any.
         cause: Option<ConstraintError>,
+    },
+    /// A coordinate of the 43-dof state went NaN or infinite.
+    #[error("simulation diverged at t = {t} s: {quantity} became {value}")]
+    NonFinite {
+        /// Time of the last good state, s.
+        t: f64,
+        /// The coordinate, e.g. `q l_elbow` or `d/dt v satellite[3]` (the model's names).
+        quantity: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The run needs (fixed step, refused before it starts) or took (adaptive) more than
+    /// [`MAX_STEPS`] steps.
+    #[error("{what}; at most {limit} steps are allowed per run (docs/limits.md)")]
+    TooManySteps {
+        /// What needs or took the steps, with the setting that sets them.
+        what: String,
+        /// [`MAX_STEPS`].
+        limit: usize,
+    },
+    /// The wall-clock deadline of [`DynamicOptions::deadline`] passed.
+    #[error("stopped at t = {t} s: the wall-clock budget of the run is spent")]
+    DeadlinePassed {
+        /// Simulated time reached, s.
+        t: f64,
     },
     /// An option is out of range.
     #[error("dynamic option `{name}` = {value}: {problem}")]
@@ -197,6 +234,11 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
     let t_out: Vec<f64> = (0..=n_out)
         .map(|i| (i as f64 * opts.output_interval).min(opts.duration))
         .collect();
+    check_fixed_steps(opts, n_out)?;
+    let budget = Budget {
+        max_steps: Some(MAX_STEPS),
+        deadline: opts.deadline,
+    };
     let mut rec = Recorder::new(t_out.len(), CaptureWatch::new(&scn.contact));
     let mut stats = Stats::default();
     let result: Result<(), IntegrateError> = match opts.integrator {
@@ -216,9 +258,15 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                 ..Dopri5::default()
             };
             let mut states: Vec<(f64, Vec<f64>)> = Vec::with_capacity(t_out.len());
-            let r = settings.integrate(&mut sys, &mut ws, 0.0, &mut y, &t_out, |_, t, y| {
-                states.push((t, y.to_vec()))
-            });
+            let r = settings.integrate_within(
+                &mut sys,
+                &mut ws,
+                0.0,
+                &mut y,
+                &t_out,
+                budget,
+                |_, t, y| states.push((t, y.to_vec())),
+            );
             if let Ok(s) = &r {
                 stats = *s;
             }
@@ -244,21 +292,24 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
             rec.record(&mut sys, &astro, t_out[0], &y)?;
             let mut out = Ok(());
             for w in t_out.windows(2) {
+                let budget = budget.after(stats.accepted);
                 let r = match opts.integrator {
-                    DynamicIntegrator::Rk4 { dt } => Rk4 { h: dt }.integrate(
+                    DynamicIntegrator::Rk4 { dt } => Rk4 { h: dt }.integrate_within(
                         &mut sys,
                         &mut rk4_ws,
                         w[0],
                         &mut y,
                         &w[1..],
+                        budget,
                         |_, _, _| {},
                     ),
-                    DynamicIntegrator::Ros2 { dt } => Ros2 { h: dt }.integrate(
+                    DynamicIntegrator::Ros2 { dt } => Ros2 { h: dt }.integrate_within(
                         &mut sys,
                         &mut ros2_ws,
                         w[0],
                         &mut y,
                         &w[1..],
+                        budget,
                         |_, _, _| {},
                     ),
                     DynamicIntegrator::Adaptive { .. } => unreachable!("handled above"),
@@ -283,9 +334,44 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
         }
     };
     let projection_stats = sys.projection_stats;
-    result.map_err(|source| DynamicError::Integrate {
-        source,
-        cause: sys.take_error(),
+    result.map_err(|source| match (source, sys.take_error()) {
+        (
+            IntegrateError::NonFiniteComponent {
+                t,
+                index,
+                value,
+                derivative,
+            },
+            None,
+        ) => {
+            let m = &astro.model;
+            let name = if index < m.nq {
+                format!("q {}", m.q_names.get(index).map_or("?", |n| n.as_str()))
+            } else {
+                format!(
+                    "v {}",
+                    m.v_names.get(index - m.nq).map_or("?", |n| n.as_str())
+                )
+            };
+            DynamicError::NonFinite {
+                t,
+                quantity: if derivative {
+                    format!("d/dt {name}")
+                } else {
+                    name
+                },
+                value,
+            }
+        }
+        (IntegrateError::TooManySteps { t, steps }, _) => DynamicError::TooManySteps {
+            what: format!(
+                "the dynamic coupling took {steps} steps up to t = {t} s (the system has gone \
+                 stiff or runaway)"
+            ),
+            limit: MAX_STEPS,
+        },
+        (IntegrateError::DeadlinePassed { t, .. }, _) => DynamicError::DeadlinePassed { t },
+        (source, cause) => DynamicError::Integrate { source, cause },
     })?;
     let Recorder {
         samples,
@@ -371,6 +457,28 @@ impl Recorder {
         }
         Ok(())
     }
+}
+
+/// Refuses a fixed-step run that needs more than [`MAX_STEPS`] steps over `n_out` output
+/// intervals, before any is taken.
+fn check_fixed_steps(o: &DynamicOptions, n_out: usize) -> Result<(), DynamicError> {
+    let (h, field) = match o.integrator {
+        DynamicIntegrator::Adaptive { .. } => return Ok(()),
+        DynamicIntegrator::Rk4 { dt } => (dt, "sim.rk4_dt"),
+        DynamicIntegrator::Ros2 { dt } => (dt, "ROS2 step"),
+    };
+    let per_interval = (o.output_interval / h * (1.0 - 1e-12)).ceil().max(1.0);
+    let steps = per_interval * n_out as f64;
+    if steps.is_nan() || steps > MAX_STEPS as f64 {
+        return Err(DynamicError::TooManySteps {
+            what: format!(
+                "`{field}` = {h:e}: gives {steps:.4e} steps over {} s",
+                o.duration
+            ),
+            limit: MAX_STEPS,
+        });
+    }
+    Ok(())
 }
 
 fn check_options(o: &DynamicOptions) -> Result<(), DynamicError> {

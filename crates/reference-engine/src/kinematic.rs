@@ -10,7 +10,7 @@
 //! posture's shoulder midpoint fixed instead. The IK posture's own e is recorded beside the law's
 //! (`e_ik`), and the run reports how far the two differ.
 
-use multibody::integrator::{Dopri5, Dopri5Workspace, IntegrateError, Rk4, Rk4Workspace};
+use multibody::integrator::{Budget, Dopri5, Dopri5Workspace, IntegrateError, Rk4, Rk4Workspace};
 use nalgebra::{UnitQuaternion, Vector3};
 use scenario::{IntegratorKind, OnCaptureLoss, Scenario};
 
@@ -21,9 +21,11 @@ use crate::posture::{BarMotion, Posture, PostureSolver};
 use crate::rigid_body::{BodyState, MassProperties, BODY_STATE_LEN};
 use task_physics::{CaptureLoss, CaptureWatch, ContactSample, HandSample, TaskForces, Trajectory};
 
-/// Step budget of the adaptive integrator: the default 8 s run takes ~1200 steps, so 200 000 only
+/// Step budget of a whole run (every output interval together), for either integrator: the default
+/// 8 s run takes ~1200 adaptive steps (8000 RK4 steps at `sim.rk4_dt` = 1 ms), so 200 000 only
 /// stops a run that has gone stiff or runaway (and says at what time) within a second or two instead
-/// of grinding through millions of tiny steps.
+/// of grinding through millions of tiny steps. A fixed-step run that would need more is refused
+/// before its first step ([`RunError::TooManySteps`]).
 pub const MAX_STEPS: usize = 200_000;
 
 /// Which integrator and with what settings.
@@ -72,6 +74,9 @@ pub struct KinematicSettings {
     pub extension: Extension,
     /// Stop after this time even if `sim.duration` is longer (s).
     pub stop_at: Option<f64>,
+    /// Wall-clock deadline, checked before every integrator step and at every output instant: past
+    /// it the run ends with [`RunError::DeadlinePassed`] (a sweep's per-case budget).
+    pub deadline: Option<std::time::Instant>,
 }
 
 impl KinematicSettings {
@@ -82,6 +87,7 @@ impl KinematicSettings {
             posture: true,
             extension: Extension::Posture,
             stop_at: None,
+            deadline: None,
         }
     }
 }
@@ -124,6 +130,31 @@ pub enum RunError {
     Model(String),
     #[error("integration failed")]
     Integrate(#[from] IntegrateError),
+    /// A component of the bar's or the satellite's state went NaN or infinite.
+    #[error("simulation diverged at t = {t} s: {quantity} became {value}")]
+    NonFinite {
+        /// Time of the last good state, s.
+        t: f64,
+        /// The quantity, e.g. `satellite omega.x` (rad/s) or `d/dt bar velocity.y`.
+        quantity: String,
+        /// Its value.
+        value: f64,
+    },
+    /// The run would need more integrator steps than [`MAX_STEPS`] (a fixed-step run, refused
+    /// before it starts), or spent them (an adaptive run, stopped where it was).
+    #[error("{what}; at most {limit} steps are allowed per run (docs/limits.md)")]
+    TooManySteps {
+        /// What needs or took the steps, with the scenario field that sets them.
+        what: String,
+        /// [`MAX_STEPS`].
+        limit: usize,
+    },
+    /// The wall-clock deadline of [`KinematicSettings::deadline`] passed.
+    #[error("stopped at t = {t} s: the wall-clock budget of the run is spent")]
+    DeadlinePassed {
+        /// Simulated time reached, s.
+        t: f64,
+    },
     #[error(transparent)]
     Ik(#[from] IkError),
     #[error("simulation diverged at t = {t} s: kinetic energy {energy:.3e} J exceeds {limit:.3e} J ({factor}x the initial {initial:.3e} J)")]
@@ -134,6 +165,88 @@ pub enum RunError {
         factor: f64,
         initial: f64,
     },
+}
+
+/// The quantity at `index` of the bar-satellite state (`BarSatellite`: bar then satellite, each
+/// position, orientation quaternion w i j k, velocity, angular velocity).
+pub fn state_quantity(index: usize) -> String {
+    let body = if index < BODY_STATE_LEN {
+        "bar"
+    } else {
+        "satellite"
+    };
+    let k = index % BODY_STATE_LEN;
+    let (what, axes): (&str, &[&str]) = match k {
+        0..=2 => ("position", &["x", "y", "z"]),
+        3..=6 => ("orientation", &["w", "i", "j", "k"]),
+        7..=9 => ("velocity", &["x", "y", "z"]),
+        _ => ("omega", &["x", "y", "z"]),
+    };
+    let first = match k {
+        0..=2 => 0,
+        3..=6 => 3,
+        7..=9 => 7,
+        _ => 10,
+    };
+    match axes.get(k - first) {
+        Some(axis) if index < STATE_LEN => format!("{body} {what}.{axis}"),
+        _ => format!("state component {index}"),
+    }
+}
+
+/// A run-level error from an integrator's: the component that went non-finite by name, the
+/// step budget and the deadline with what they stopped (`spent`: steps of the earlier intervals).
+fn integrate_error(e: IntegrateError, integrator: &Integrator, spent: usize) -> RunError {
+    match e {
+        IntegrateError::NonFiniteComponent {
+            t,
+            index,
+            value,
+            derivative,
+        } => RunError::NonFinite {
+            t,
+            quantity: if derivative {
+                format!("d/dt {}", state_quantity(index))
+            } else {
+                state_quantity(index)
+            },
+            value,
+        },
+        IntegrateError::TooManySteps { t, steps } => RunError::TooManySteps {
+            what: format!(
+                "the {} integrator took {} steps up to t = {t} s (the system has gone stiff or \
+                 runaway; see `sim.max_step`, `sim.rtol`, `sim.atol`)",
+                match integrator {
+                    Integrator::Adaptive(_) => "adaptive",
+                    Integrator::Rk4(_) => "rk4",
+                },
+                spent + steps
+            ),
+            limit: MAX_STEPS,
+        },
+        IntegrateError::DeadlinePassed { t, .. } => RunError::DeadlinePassed { t },
+        e => RunError::Integrate(e),
+    }
+}
+
+/// Refuses a fixed-step run of `n_out` output intervals of `interval` s at step `h` that needs
+/// more than [`MAX_STEPS`] steps, before any is taken (the RK4 integrator takes the fewest equal
+/// steps no longer than `h` in each interval).
+pub fn check_fixed_steps(
+    n_out: usize,
+    interval: f64,
+    h: f64,
+    duration: f64,
+) -> Result<(), RunError> {
+    let per_interval = (interval / h * (1.0 - 1e-12)).ceil().max(1.0);
+    let steps = per_interval * n_out as f64;
+    if steps.is_nan() || steps > MAX_STEPS as f64 {
+        return Err(RunError::TooManySteps {
+            what: format!("`sim.rk4_dt` = {h:e}: gives {steps:.4e} RK4 steps over {duration} s"),
+            limit: MAX_STEPS,
+        });
+    }
+    Ok(())
 }
 
 /// Kinetic energy may grow by the hands' work (a few J against ~37 J of spin); a tenfold growth can
@@ -222,6 +335,9 @@ pub fn run(
         .stop_at
         .map_or(s.sim.duration, |t| t.min(s.sim.duration));
     let n_out = (duration / s.sim.output_interval).round() as usize;
+    if let Integrator::Rk4(r) = settings.integrator {
+        check_fixed_steps(n_out, s.sim.output_interval, r.h, duration)?;
+    }
     let t_out: Vec<f64> = (0..=n_out)
         .map(|i| i as f64 * s.sim.output_interval)
         .collect();
@@ -232,27 +348,38 @@ pub fn run(
     let mut samples = Vec::with_capacity(t_out.len());
     let mut watch = CaptureWatch::new(&s.contact);
     let mut capture_lost = None;
+    let run_budget = Budget {
+        max_steps: Some(MAX_STEPS),
+        deadline: settings.deadline,
+    };
     for (i, &t) in t_out.iter().enumerate() {
         if i > 0 {
             let segment = &t_out[i..=i];
+            // The run's budget, less what the earlier intervals spent.
+            let budget = run_budget.after(stats.accepted + stats.rejected);
             let st = match settings.integrator {
-                Integrator::Adaptive(d) => d.integrate(
+                Integrator::Adaptive(d) => d.integrate_within(
                     &mut sys,
                     &mut dopri_ws,
                     t_out[i - 1],
                     &mut y,
                     segment,
+                    budget,
                     |_, _, _| {},
-                )?,
-                Integrator::Rk4(r) => r.integrate(
+                ),
+                Integrator::Rk4(r) => r.integrate_within(
                     &mut sys,
                     &mut rk4_ws,
                     t_out[i - 1],
                     &mut y,
                     segment,
+                    budget,
                     |_, _, _| {},
-                )?,
-            };
+                ),
+            }
+            .map_err(|e| {
+                integrate_error(e, &settings.integrator, stats.accepted + stats.rejected)
+            })?;
             stats.accepted += st.accepted;
             stats.rejected += st.rejected;
             stats.evaluations += st.evaluations;
@@ -330,6 +457,12 @@ pub fn run(
             e_ik,
         });
         progress(t);
+        if settings
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            return Err(RunError::DeadlinePassed { t });
+        }
         if lost_now.is_some() {
             match s.sim.on_capture_loss {
                 OnCaptureLoss::Stop => break,

@@ -245,6 +245,9 @@ pub fn run(args: CompareArgs) -> Result<()> {
     let loaded = load_scenario(&args.scenario, &args.set)?;
     let s = &loaded.scenario;
     let o = options(&args)?;
+    // Refuse a rapier run beyond its step and sample limits before the reference runs.
+    o.check_sizes(s)
+        .with_context(|| format!("rapier at dt = {} s (`--dt`)", o.dt))?;
     let t0 = std::time::Instant::now();
     let reference = reference_trajectory(s, &loaded.origin, o.coupling)?;
     let t_ref = t0.elapsed().as_secs_f64();
@@ -314,13 +317,15 @@ pub fn run(args: CompareArgs) -> Result<()> {
         print!("{}", convergence_table(&study));
         json["convergence"] = serde_json::to_value(&study)?;
     }
-    out.write_text(
+    let stage = out.stage()?;
+    stage.write_text(
         "compare.json",
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
     if !args.no_plots {
-        overlay(&reference, &rapier.trajectory, out.path())?;
+        overlay(&reference, &rapier.trajectory, stage.path())?;
     }
+    stage.commit(&[])?;
     println!();
     println!(
         "wrote {}/ (compare.json{})",

@@ -3,7 +3,11 @@
 //! Input is CSV on stdin, one point per line (`x,y,z` in metres, or `lat,lon,h`); a first line
 //! that is not numeric is taken as a header and echoed with the output's column names. Output has
 //! 17 significant digits, enough to round-trip every double. A malformed line is an error naming
-//! its line number and field, and nothing is written then: no line is ever skipped.
+//! its line number and field (echoed text cut to [`ECHO_CHARS`] characters), and nothing is
+//! written then: no line is ever skipped. A UTF-8 byte-order mark before the first line is
+//! ignored. A finite input whose conversion is not finite (an ellipsoid too close to a sphere for
+//! the formulas, a point beyond the range of doubles) is an error naming its line, never a `NaN`
+//! printed with exit code 0.
 
 use anyhow::{bail, Context, Result};
 use geodetic::{to_ecef_batch, to_geodetic_batch, Ecef, Ellipsoid, Geodetic};
@@ -79,8 +83,43 @@ fn parse_ellipsoid(spec: &str) -> Result<Ellipsoid> {
     Ellipsoid::from_a_inv_f(a, inv_f).with_context(|| format!("--ellipsoid `{spec}`"))
 }
 
+/// Longest echo of the user's text in an error message, characters.
+pub const ECHO_CHARS: usize = 80;
+
+/// `text` as echoed in an error: at most [`ECHO_CHARS`] characters, then how long it was.
+fn cut(text: &str) -> String {
+    if text.chars().count() <= ECHO_CHARS {
+        text.to_string()
+    } else {
+        format!(
+            "{}... ({} characters)",
+            text.chars().take(ECHO_CHARS).collect::<String>(),
+            text.chars().count()
+        )
+    }
+}
+
+/// The first output row (of finite input) that has a non-finite value, as an error naming its line.
+fn check_finite_output(rows: &[Row], out: &[[f64; 3]], names: &[&str; 3]) -> Result<()> {
+    for (&(input, line_no), o) in rows.iter().zip(out) {
+        if input.iter().all(|v| v.is_finite()) {
+            if let Some(k) = o.iter().position(|v| !v.is_finite()) {
+                bail!(
+                    "line {line_no}: the conversion of this point gives {} for `{}`: the \
+                     ellipsoid or the point is beyond what the method resolves in double \
+                     precision (for a sphere use `--ellipsoid A,inf`)",
+                    o[k],
+                    names[k]
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Converts a whole CSV text; returns the output text, or the first error (nothing partial).
 fn convert(input: &str, dir: Direction, ell: &Ellipsoid, degrees: bool) -> Result<String> {
+    let input = input.strip_prefix('\u{feff}').unwrap_or(input);
     let (in_names, out_names) = match (dir, degrees) {
         (Direction::ToGeodetic, false) => (["x", "y", "z"], ["lat", "lon", "h"]),
         (Direction::ToGeodetic, true) => (["x", "y", "z"], ["lat_deg", "lon_deg", "h"]),
@@ -103,6 +142,8 @@ fn convert(input: &str, dir: Direction, ell: &Ellipsoid, degrees: bool) -> Resul
                 .collect();
             let mut geo = vec![Geodetic::default(); pts.len()];
             to_geodetic_batch(ell, &pts, &mut geo).context("batch conversion")?;
+            let values: Vec<[f64; 3]> = geo.iter().map(|g| [g.lat, g.lon, g.h]).collect();
+            check_finite_output(&rows, &values, &out_names)?;
             for g in &geo {
                 let (lat, lon) = if degrees {
                     (g.lat.to_degrees(), g.lon.to_degrees())
@@ -128,6 +169,8 @@ fn convert(input: &str, dir: Direction, ell: &Ellipsoid, degrees: bool) -> Resul
                 .collect::<Result<Vec<Geodetic>>>()?;
             let mut pts = vec![Ecef::default(); geo.len()];
             to_ecef_batch(ell, &geo, &mut pts).context("batch conversion")?;
+            let values: Vec<[f64; 3]> = pts.iter().map(|p| [p.x, p.y, p.z]).collect();
+            check_finite_output(&rows, &values, &out_names)?;
             for p in &pts {
                 text.write_record([p.x, p.y, p.z].map(sig17))
                     .context("writing CSV")?;
@@ -189,7 +232,7 @@ fn parse_row(record: &csv::StringRecord, line_no: usize, names: &[&str; 3]) -> R
             "line {line_no}: expected 3 comma-separated fields ({}), found {}: `{}`",
             names.join(","),
             record.len(),
-            line.join(",")
+            cut(&line.join(","))
         );
     }
     let mut row = [0.0; 3];
@@ -197,8 +240,9 @@ fn parse_row(record: &csv::StringRecord, line_no: usize, names: &[&str; 3]) -> R
         let f = f.trim();
         row[k] = f.parse().map_err(|_| {
             anyhow::anyhow!(
-                "line {line_no}, field {} (`{name}`): `{f}` is not a number",
-                k + 1
+                "line {line_no}, field {} (`{name}`): `{}` is not a number",
+                k + 1,
+                cut(f)
             )
         })?;
     }

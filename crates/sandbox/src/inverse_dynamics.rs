@@ -2,7 +2,7 @@
 //! trajectory CSV written by `sandbox run`), with the peak torque per dof against the strength band.
 use anyhow::{Context, Result};
 use inverse_dynamics::{
-    motion_from_trajectory, parse_motion_csv, peaks, InverseDynamics, Mode, StrengthLimits,
+    motion_from_trajectory_csv, parse_motion_csv, peaks, InverseDynamics, Mode, StrengthLimits,
 };
 use std::io::Write;
 
@@ -36,9 +36,7 @@ pub fn run(args: InverseDynamicsArgs) -> Result<()> {
         .find(|l| !l.trim().is_empty() && !l.starts_with('#'))
         .unwrap_or("");
     let motion = if first.split(',').nth(1).map(str::trim) == Some("bar.x") {
-        let traj = task_physics::trajectory::Trajectory::read_csv(&text)
-            .with_context(|| format!("reading trajectory {path}"))?;
-        motion_from_trajectory(&traj)
+        motion_from_trajectory_csv(&text).with_context(|| format!("reading trajectory {path}"))?
     } else {
         parse_motion_csv(&text, &scn.astronaut.dof_names())
             .with_context(|| format!("reading motion {path}"))?

@@ -177,9 +177,42 @@ pub fn sentence(e: &dyn std::error::Error) -> String {
         inner = next;
     }
     let text = inner.to_string();
+    // Some backends print their cause in debug form (`ImageError(IoError(Custom { kind: Other,
+    // error: "File too large (os error 27)" }))`): keep the quoted message only.
+    if let Some(quoted) = text
+        .rfind("error: \"")
+        .map(|i| &text[i + 8..])
+        .and_then(|rest| rest.split('"').next())
+        .filter(|q| !q.is_empty())
+    {
+        return quoted.to_string();
+    }
     if text.is_empty() {
         e.to_string()
     } else {
         text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[derive(Debug)]
+    struct Backend(&'static str);
+    impl std::fmt::Display for Backend {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(self.0)
+        }
+    }
+    impl std::error::Error for Backend {}
+
+    #[test]
+    fn plot_errors_read_as_sentences_without_debug_chains() {
+        let e = Backend(
+            "Drawing backend error: ImageError(IoError(Custom { kind: Other, error: \"File too \
+             large (os error 27)\" }))",
+        );
+        assert_eq!(super::sentence(&e), "File too large (os error 27)");
+        let plain = Backend("No space left on device (os error 28)");
+        assert_eq!(super::sentence(&plain), plain.0);
     }
 }

@@ -175,10 +175,13 @@ pub fn run(args: RunArgs) -> Result<()> {
     }
     emit(&text)?;
     text.clear();
+    // Every file is staged and the set renamed into place at the end: a run that fails leaves the
+    // previous complete outputs (docs/limits.md).
     let out = OutputDir::create(&args.out)?;
-    out.write_text("trajectory.csv", &engine_run.trajectory_csv)?;
+    let stage = out.stage()?;
+    stage.write_text("trajectory.csv", &engine_run.trajectory_csv)?;
     if let Some(t) = &engine_run.torques_csv {
-        out.write_text("torques.csv", t)?;
+        stage.write_text("torques.csv", t)?;
     }
     let json = serde_json::json!({
         "engine": summary.engine,
@@ -191,13 +194,16 @@ pub fn run(args: RunArgs) -> Result<()> {
         "samples": engine_run.trajectory.samples.len(),
         "diagnostics": engine_run.diagnostics,
     });
-    out.write_text(
+    stage.write_text(
         "summary.json",
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
     if !args.no_plots {
-        crate::plots_sts49::write_all(&engine_run.series, &engine_run.extra_plots, out.path())?;
+        crate::plots_sts49::write_all(&engine_run.series, &engine_run.extra_plots, stage.path())
+            .with_context(|| format!("plots for {}", out.path().display()))?;
     }
+    // A torques.csv of an earlier run would not belong to this one.
+    stage.commit(&["torques.csv"])?;
     let _ = writeln!(text);
     let _ = writeln!(
         text,

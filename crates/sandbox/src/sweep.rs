@@ -38,6 +38,10 @@ pub struct SweepArgs {
     /// How many best cases to list in best.txt.
     #[arg(long, default_value_t = 10)]
     pub top: usize,
+    /// Wall-clock budget of one case in seconds, instead of the study's `case_timeout`: a case
+    /// past it is recorded as failed and the sweep goes on.
+    #[arg(long, value_name = "SECONDS")]
+    pub case_timeout: Option<f64>,
 }
 
 #[derive(clap::Args)]
@@ -172,6 +176,10 @@ pub fn run(args: SweepArgs) -> Result<()> {
         loaded.capture.clone(),
     )
     .with_context(|| format!("{}", args.study.display()))?;
+    let mut setup = setup;
+    if let Some(t) = args.case_timeout {
+        setup.case_timeout = Some(studies::study::case_timeout("--case-timeout", t)?);
+    }
     let runner = setup.runner();
 
     let shard = args.shard.unwrap_or(Shard::ALL);

@@ -2,6 +2,17 @@
 
 use thiserror::Error;
 
+/// Longest echo of an offending value in a message, characters.
+pub const ECHO_CHARS: usize = 200;
+
+/// `text` cut to [`ECHO_CHARS`] characters, saying how long it was.
+fn cut(text: &str) -> String {
+    match text.char_indices().nth(ECHO_CHARS) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}... ({} characters)", &text[..end], text.chars().count()),
+    }
+}
+
 /// Why a scenario text was rejected.
 ///
 /// Messages are lowercase, without a trailing period, and quote the offending input, e.g.
@@ -20,8 +31,9 @@ pub enum ScenarioError {
         /// The parser's description of the problem.
         message: String,
     },
-    /// A well-formed value that is physically or logically invalid.
-    #[error("{origin}: `{path}` = {value}: {problem}")]
+    /// A well-formed value that is physically or logically invalid. The value is echoed cut to
+    /// [`ECHO_CHARS`] characters (a million-element list is not repeated back).
+    #[error("{origin}: `{path}` = {}: {problem}", cut(value))]
     Value {
         /// Name of the text's source (usually its file path).
         origin: String,
@@ -51,4 +63,35 @@ pub enum ScenarioError {
         /// What is wrong.
         problem: String,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_values_are_echoed_cut() {
+        let e = ScenarioError::Value {
+            origin: "s.json".into(),
+            path: "astronaut.joints.elbow.initial_left".into(),
+            value: format!("[{}]", vec!["0.5"; 1_000_000].join(",")),
+            problem: "expected 1 value".into(),
+        };
+        let msg = e.to_string();
+        assert!(msg.len() < 400, "{} bytes", msg.len());
+        assert!(
+            msg.contains("... (4000001 characters): expected 1 value"),
+            "{msg}"
+        );
+        let short = ScenarioError::Value {
+            origin: "s.json".into(),
+            path: "contact.k_normal".into(),
+            value: "-1".into(),
+            problem: "must be > 0".into(),
+        };
+        assert_eq!(
+            short.to_string(),
+            "s.json: `contact.k_normal` = -1: must be > 0"
+        );
+    }
 }

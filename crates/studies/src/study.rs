@@ -82,6 +82,27 @@ pub struct RawStudy {
     /// Capture criterion for this study; absent: the binary uses `assets/capture.json`.
     #[serde(default)]
     pub capture: Option<RawCapture>,
+    /// Wall-clock budget of one case, s (absent: none beyond the engines' step budgets). A case
+    /// past it is recorded as failed and the sweep goes on (docs/limits.md).
+    #[serde(default)]
+    pub case_timeout: Option<f64>,
+}
+
+/// Largest `case_timeout`, s (one week: beyond it the value is a typo, not a budget).
+pub const MAX_CASE_TIMEOUT_S: f64 = 604_800.0;
+
+/// A case timeout in seconds as a [`std::time::Duration`]: finite, > 0 and at most
+/// [`MAX_CASE_TIMEOUT_S`]; `field` names it in the error.
+pub fn case_timeout(field: &str, seconds: f64) -> Result<std::time::Duration, StudyError> {
+    if !(seconds.is_finite() && seconds > 0.0 && seconds <= MAX_CASE_TIMEOUT_S) {
+        return Err(StudyError::invalid(
+            field,
+            seconds,
+            format!("must be a number of seconds > 0 and at most {MAX_CASE_TIMEOUT_S}"),
+        ));
+    }
+    std::time::Duration::try_from_secs_f64(seconds)
+        .map_err(|e| StudyError::invalid(field, seconds, e.to_string()))
 }
 
 /// One swept parameter: exactly one of `list`, `linspace`, `logspace` (grid) or `range` (Latin
@@ -164,6 +185,8 @@ pub struct Study {
     pub parameters: Vec<Parameter>,
     pub design: Design,
     pub capture: Option<CaptureParams>,
+    /// Wall-clock budget of one case (`case_timeout`).
+    pub case_timeout: Option<std::time::Duration>,
 }
 
 /// A scenario path as the scenario crate's `apply_overrides` reads it: dot-separated names, a
@@ -560,6 +583,10 @@ impl RawStudy {
             parameters,
             design,
             capture,
+            case_timeout: self
+                .case_timeout
+                .map(|t| case_timeout("case_timeout", t))
+                .transpose()?,
         })
     }
 }

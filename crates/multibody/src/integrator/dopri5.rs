@@ -8,7 +8,7 @@
 // Index loops mirror the Butcher tableau's sums over stages, component by component.
 #![allow(clippy::needless_range_loop)]
 
-use super::{all_finite, check_inputs, IntegrateError, OdeSystem, Stats};
+use super::{check_inputs, non_finite, Budget, IntegrateError, OdeSystem, Stats};
 
 /// How [`Dopri5`] produces the state at the requested output times.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -191,6 +191,27 @@ impl Dopri5 {
         t0: f64,
         y: &mut [f64],
         t_out: &[f64],
+        callback: F,
+    ) -> Result<Stats, IntegrateError>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(usize, f64, &[f64]),
+    {
+        self.integrate_within(sys, ws, t0, y, t_out, Budget::UNLIMITED, callback)
+    }
+
+    /// [`Self::integrate`] within `budget` as well as [`Dopri5::max_steps`]: stops with
+    /// [`IntegrateError::TooManySteps`] before the step that would exceed the smaller step count,
+    /// with [`IntegrateError::DeadlinePassed`] at the first step begun after the deadline.
+    #[allow(clippy::too_many_arguments)] // `integrate`'s arguments plus the budget
+    pub fn integrate_within<S, F>(
+        &self,
+        sys: &mut S,
+        ws: &mut Dopri5Workspace,
+        t0: f64,
+        y: &mut [f64],
+        t_out: &[f64],
+        budget: Budget,
         mut callback: F,
     ) -> Result<Stats, IntegrateError>
     where
@@ -215,8 +236,8 @@ impl Dopri5 {
 
         sys.derivative(t, y, &mut ws.k[0]);
         stats.evaluations += 1;
-        if !all_finite(y) || !all_finite(&ws.k[0]) {
-            return Err(IntegrateError::NonFinite { t });
+        if let Some(e) = non_finite(t, y, &ws.k[0]) {
+            return Err(e);
         }
         let mut h = if self.h_init > 0.0 {
             self.h_init
@@ -236,6 +257,7 @@ impl Dopri5 {
                     steps: stats.accepted + stats.rejected,
                 });
             }
+            budget.check(t, stats.accepted + stats.rejected)?;
             let target = match self.output {
                 OutputMode::Land => t_out[out_idx],
                 OutputMode::Dense => t_end,
@@ -301,8 +323,8 @@ impl Dopri5 {
                     // First same as last: the 7th stage is the next step's 1st.
                     ws.k.swap(0, 6);
                 }
-                if !all_finite(y) || !all_finite(&ws.k[0]) {
-                    return Err(IntegrateError::NonFinite { t });
+                if let Some(e) = non_finite(t, y, &ws.k[0]) {
+                    return Err(e);
                 }
                 while out_idx < t_out.len() && t_out[out_idx] <= t_new {
                     let t_o = t_out[out_idx];

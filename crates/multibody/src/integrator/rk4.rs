@@ -3,7 +3,7 @@
 // Index loops mirror the Butcher tableau's sums over stages, component by component.
 #![allow(clippy::needless_range_loop)]
 
-use super::{all_finite, check_inputs, IntegrateError, OdeSystem, Stats};
+use super::{check_inputs, non_finite, Budget, IntegrateError, OdeSystem, Stats};
 
 /// Fixed-step RK4. Each output interval is split into the fewest equal steps no longer than `h`, so
 /// the integrator lands exactly on every output time.
@@ -87,6 +87,27 @@ impl Rk4 {
         t0: f64,
         y: &mut [f64],
         t_out: &[f64],
+        callback: F,
+    ) -> Result<Stats, IntegrateError>
+    where
+        S: OdeSystem + ?Sized,
+        F: FnMut(usize, f64, &[f64]),
+    {
+        self.integrate_within(sys, ws, t0, y, t_out, Budget::UNLIMITED, callback)
+    }
+
+    /// [`Self::integrate`] within `budget`: stops with [`IntegrateError::TooManySteps`] before the
+    /// step that would exceed its step count, with [`IntegrateError::DeadlinePassed`] at the first
+    /// step begun after its deadline.
+    #[allow(clippy::too_many_arguments)] // `integrate`'s arguments plus the budget
+    pub fn integrate_within<S, F>(
+        &self,
+        sys: &mut S,
+        ws: &mut Rk4Workspace,
+        t0: f64,
+        y: &mut [f64],
+        t_out: &[f64],
+        budget: Budget,
         mut callback: F,
     ) -> Result<Stats, IntegrateError>
     where
@@ -114,11 +135,12 @@ impl Rk4 {
                 for k in 0..n_steps {
                     // Times are recomputed from the interval start so roundoff does not accumulate.
                     let t_k = t + k as f64 * h;
+                    budget.check(t_k, stats.accepted)?;
                     Self::step(sys, ws, t_k, h, y);
                     stats.accepted += 1;
                     stats.evaluations += 4;
-                    if !all_finite(y) {
-                        return Err(IntegrateError::NonFinite { t: t_k });
+                    if let Some(e) = non_finite(t_k, y, &[]) {
+                        return Err(e);
                     }
                 }
                 t = t_next;

@@ -15,7 +15,7 @@
 // Index loops mirror the stage formulas component by component.
 #![allow(clippy::needless_range_loop)]
 
-use super::{all_finite, check_inputs, IntegrateError, OdeSystem, Stats};
+use super::{check_inputs, non_finite, Budget, IntegrateError, OdeSystem, Stats};
 
 /// A system that can solve the stage equations `(I - g h A) k = r` of a W-method.
 pub trait LinearlyImplicit: OdeSystem {
@@ -98,6 +98,27 @@ impl Ros2 {
         t0: f64,
         y: &mut [f64],
         t_out: &[f64],
+        callback: F,
+    ) -> Result<Stats, IntegrateError>
+    where
+        S: LinearlyImplicit + ?Sized,
+        F: FnMut(usize, f64, &[f64]),
+    {
+        self.integrate_within(sys, ws, t0, y, t_out, Budget::UNLIMITED, callback)
+    }
+
+    /// [`Self::integrate`] within `budget`: stops with [`IntegrateError::TooManySteps`] before the
+    /// step that would exceed its step count, with [`IntegrateError::DeadlinePassed`] at the first
+    /// step begun after its deadline.
+    #[allow(clippy::too_many_arguments)] // `integrate`'s arguments plus the budget
+    pub fn integrate_within<S, F>(
+        &self,
+        sys: &mut S,
+        ws: &mut Ros2Workspace,
+        t0: f64,
+        y: &mut [f64],
+        t_out: &[f64],
+        budget: Budget,
         mut callback: F,
     ) -> Result<Stats, IntegrateError>
     where
@@ -122,11 +143,12 @@ impl Ros2 {
                 let h = span / n_steps as f64;
                 for k in 0..n_steps {
                     let t_k = t + k as f64 * h;
+                    budget.check(t_k, stats.accepted)?;
                     Self::step(sys, ws, t_k, h, y);
                     stats.accepted += 1;
                     stats.evaluations += 2;
-                    if !all_finite(y) {
-                        return Err(IntegrateError::NonFinite { t: t_k });
+                    if let Some(e) = non_finite(t_k, y, &[]) {
+                        return Err(e);
                     }
                 }
                 t = t_next;

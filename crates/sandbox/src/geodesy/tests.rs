@@ -162,3 +162,57 @@ fn near_spherical_ellipsoid_gives_numbers_not_nan() {
         Some("0.0000000000000000e0,0.0000000000000000e0,0.0000000000000000e0")
     );
 }
+
+#[test]
+fn byte_order_mark_before_the_first_line_is_ignored() {
+    assert_eq!(to_geo("\u{feff}6378137,0,0\n"), to_geo("6378137,0,0\n"));
+    assert_eq!(
+        to_geo("\u{feff}x,y,z\n6378137,0,0\n"),
+        to_geo("x,y,z\n6378137,0,0\n")
+    );
+}
+
+#[test]
+fn long_lines_and_fields_are_echoed_cut() {
+    let long = "9".repeat(1_000_000);
+    let err = convert(
+        &format!("1,2,{long}x\n"),
+        Direction::ToGeodetic,
+        &Ellipsoid::WGS84,
+        false,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.len() < 300, "{} bytes", err.len());
+    assert!(err.contains("(1000001 characters)"), "{err}");
+    assert!(err.starts_with("line 1, field 3 (`z`)"), "{err}");
+    let err = convert(
+        &format!("1,2,3,{long}\n"),
+        Direction::ToGeodetic,
+        &Ellipsoid::WGS84,
+        false,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(err.len() < 300, "{} bytes", err.len());
+    assert!(err.contains("found 4"), "{err}");
+}
+
+#[test]
+fn a_finite_point_that_converts_to_non_finite_is_an_error_naming_its_line() {
+    // Coordinates near the largest double: their distance from the axis overflows.
+    let err = convert(
+        "6378137,0,0\n1.7e308,1.7e308,1.7e308\n",
+        Direction::ToGeodetic,
+        &Ellipsoid::WGS84,
+        false,
+    );
+    match err {
+        Ok(out) => assert!(
+            out.lines()
+                .all(|l| l.split(',').all(|f| f.parse::<f64>().unwrap().is_finite())),
+            "{out}"
+        ),
+        Err(e) => assert!(e.to_string().starts_with("line 2:"), "{e}"),
+    }
+}
