@@ -17,10 +17,13 @@
 //!    double-double Newton step of 3. The step `d` itself certifies the result a posteriori:
 //!    with `M = r + k z + 4 a e^2` bounding |g''| and |g'''|, `4 |d| M <= |g'|` puts the root within
 //!    `2|d|` and Newton's remainder below `2 (|g''| + 2 |d| M) d^2 / |g'|`, which must be under
-//!    1e-18 rad (and `|d| <= 1e-6`, the foot strictly in the first quadrant). Anything else (deep
-//!    inside, the core, near the focal disk, tiny coordinates) takes the general path 1-3. The
-//!    latitude and longitude then use the inlined table-driven `atan2` of `crate::atan` (correctly
-//!    rounded but for 2^-100 relative; libm's is occasionally 0.5001 ulp off). On x86-64 CPUs with
+//!    1e-18 rad (and `|d| <= 1e-6`, `M <= 4 |g'|`, the foot strictly in the first quadrant). The
+//!    latitude and longitude then use the inlined table-driven `atan2` of `crate::atan` (within
+//!    `2^-51 |u|^3 + 2^-97 |angle|` of the exact angle before its final rounding; libm's is
+//!    occasionally 0.5001 ulp off), and the latitude is kept only where the lane's error bound
+//!    (`root_error_bound`) plus the `atan2`'s decides its rounding (`fast_latitude`). Anything
+//!    else (deep inside, the core, near the focal disk, tiny coordinates, a latitude within the
+//!    bound of a midpoint) takes the general path 1-3. On x86-64 CPUs with
 //!    AVX2 and FMA a clone compiled for them is dispatched at run time; the fused multiply-add
 //!    appears only in error-free products, where it gives exactly Dekker's two doubles, so the
 //!    results are the same bits on every machine (tested by forcing both ways).
@@ -58,7 +61,8 @@
 //!   coordinate counts as +-1 and each finite one as 0.
 
 use crate::atan::{
-    atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_rest, table_slot, ATAN_K64_HI, ATAN_K64_LO,
+    atan2_acc, atan2_acc_corr, atan2_index_f64, atan2_parts, atan2_rest, rounding_decided,
+    table_slot, AtanParts, ATAN_K64_HI, ATAN_K64_LO,
 };
 use crate::dd::{cbrt_ge1, two_prod, two_prod_x, two_sum};
 use crate::{Ecef, Ellipsoid, Geodetic};
@@ -89,7 +93,7 @@ const CORE_MAX_ITER: usize = 1100;
 /// `p` is Earth-centred, Earth-fixed, in metres: z along the rotation axis (north), x through the
 /// equator at the reference meridian. Returns geodetic latitude and longitude in radians
 /// (latitude in `[-pi/2, pi/2]`, longitude in `[-pi, pi]`) and the height along the ellipsoid normal
-/// in metres, negative inside. See the module docs for the conventions at the special points.
+/// in metres, negative inside. The crate docs (Conventions) give the answers at the special points.
 ///
 /// ```
 /// use geodetic::{to_geodetic, Ecef, Ellipsoid};
@@ -126,17 +130,6 @@ fn fma_available() -> bool {
 #[multiversion(targets("x86_64+avx2+fma"))]
 fn to_geodetic_fma(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     to_geodetic_impl::<true>(ell, p)
-}
-
-/// The fast path with Dekker's products (`false`) or fused ones (`true`): must agree bit for bit.
-#[doc(hidden)]
-#[must_use]
-pub fn to_geodetic_with_fma(ell: &Ellipsoid, p: Ecef, fma: bool) -> Geodetic {
-    if fma {
-        to_geodetic_impl::<true>(ell, p)
-    } else {
-        to_geodetic_impl::<false>(ell, p)
-    }
 }
 
 /// [`to_geodetic`] with Dekker's (`FMA = false`) or fused error-free products.
@@ -180,7 +173,7 @@ fn to_geodetic_impl<const FMA: bool>(ell: &Ellipsoid, p: Ecef) -> Geodetic {
     Geodetic { lat, lon, h }
 }
 
-/// `atan2(y, x)`: the inlined [`atan2_acc`] (correctly rounded but for 2^-100 relative) where the
+/// `atan2(y, x)`: the inlined [`atan2_acc`] (within 2^-65 relative before its rounding) where the
 /// batch kernel uses it too, libm's elsewhere (both zero, tiny or huge), so batch = scalar.
 #[inline(always)]
 fn longitude<const FMA: bool>(x: f64, y: f64) -> f64 {
@@ -248,10 +241,18 @@ fn planar_radius_lo_unchecked(x: f64, y: f64, r: f64) -> f64 {
 fn planar_radius_lo_unchecked_x<const FMA: bool>(x: f64, y: f64, r: f64) -> f64 {
     let (px, ex) = two_prod_x::<FMA>(x, x);
     let (py, ey) = two_prod_x::<FMA>(y, y);
-    let (rr, rre) = two_prod_x::<FMA>(r, r);
     let (s1, e1) = two_sum(px, py);
-    let (s2, e2) = two_sum(s1, -rr);
-    (s2 + (e1 + e2 + ex + ey - rre)) / (2.0 * r)
+    // r = sqrt(s1) rounded (as `planar_radius` and the batch form it), so s1 - r^2 is a double
+    // (the remainder of a correctly rounded square root is representable) and both forms compute it
+    // exactly: the fused one in one rounding, Dekker's as (s1 - rr) - rre, where s1 - rr is exact
+    // (Sterbenz: rr is within an ulp of s1).
+    let res = if FMA {
+        (-r).mul_add(r, s1)
+    } else {
+        let (rr, rre) = two_prod(r, r);
+        (s1 - rr) - rre
+    };
+    (res + (e1 + ex + ey)) / (2.0 * r)
 }
 
 /// The documented limit for infinite inputs (no NaN among them).
@@ -297,12 +298,37 @@ pub(crate) fn meridian<const FMA: bool>(ell: &Ellipsoid, r: f64, r_lo: f64, z: f
         return near_equatorial_plane(ell, rs, rs_lo, zs);
     }
     if sc.fast_lane {
-        let (nx, nz, corr, h, ok) = fast_lane::<FMA>(ell, rs, rs_lo, zs);
-        if ok {
-            return (atan2_acc_corr::<FMA>(nz, nx, corr), h);
+        let f = fast_lane::<FMA>(ell, rs, rs_lo, zs);
+        if f.ok {
+            let (lat, decided) = fast_latitude::<FMA>(&f);
+            if decided {
+                return (lat, f.h);
+            }
         }
     }
     meridian_general(ell, rs, rs_lo, zs)
+}
+
+/// The latitude of a certified fast lane, and whether its rounding is decided: the `atan2` of the
+/// normal stopped before its final rounding, then [`rounding_decided`] with the lane's bound plus
+/// the `atan2`'s own. Where it is not decided (the exact latitude may lie within that bound of a
+/// midpoint between two doubles) the caller takes the general path.
+#[inline(always)]
+pub(crate) fn fast_latitude<const FMA: bool>(f: &FastLane) -> (f64, bool) {
+    let kf = atan2_index_f64(f.nz, f.nx);
+    let k = table_slot(kf);
+    let parts = atan2_parts::<FMA>(f.nz, f.nx, kf, ATAN_K64_HI[k], ATAN_K64_LO[k], f.corr);
+    fast_latitude_rounded(&parts, f.err)
+}
+
+/// The rounded latitude from its unrounded parts (positive: `nz > 0`), and whether the rounding is
+/// decided given the lane's bound `err_lane`.
+#[inline(always)]
+pub(crate) fn fast_latitude_rounded(parts: &AtanParts, err_lane: f64) -> (f64, bool) {
+    // Knuth's sum, not Dekker's: the tail carries the Newton step's correction, which can exceed a
+    // latitude within 1e-6 rad of the equator.
+    let (hi, lo) = two_sum(parts.hi, parts.tail);
+    (hi, rounding_decided(hi, lo, err_lane + parts.err))
 }
 
 /// The certified general path for a meridian point in scaled units (`rs, zs > 0`, not far).
@@ -416,12 +442,12 @@ const NEWTON_TOL: f64 = 1e-18;
 /// the height, and whether the certificate holds; where it does not (deep inside the Earth, the
 /// core, near the focal disk), the caller takes the general path. Branch-free.
 #[inline(always)]
-fn fast_lane<const FMA: bool>(
+pub(crate) fn fast_lane<const FMA: bool>(
     ell: &Ellipsoid,
     rs: f64,
     rs_lo: f64,
     zs: f64,
-) -> (f64, f64, f64, f64, bool) {
+) -> FastLane {
     let sc = &ell.s;
     // Bowring's start: tan(beta0) = z/(k r), as a unit pair.
     let u0 = sc.k * rs;
@@ -433,13 +459,61 @@ fn fast_lane<const FMA: bool>(
     let v1 = sc.k * num;
     let inv1 = 1.0 / (den * den + v1 * v1).sqrt();
     let (c, s) = (den * inv1, v1 * inv1);
-    let (pair, cert) = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
-    let (nx, nz, corr, h) = finish_dd::<FMA>(ell, rs, rs_lo, zs, pair);
-    let ok = cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (pair.dn.abs() < 1e-9) & h.is_finite();
-    (nx, nz, corr, h, ok)
+    let step = polish_cert::<FMA>(ell, rs, rs_lo, zs, c, s);
+    // The normal and the height at beta0 do not wait for the Newton step: they are corrected for
+    // it afterwards, to second order (both are smooth in beta, and the step is at most 1e-6).
+    let pair0 = Pair {
+        c,
+        c_lo: 0.0,
+        s,
+        s_lo: 0.0,
+        dn: step.dn,
+    };
+    let f0 = finish_dd_parts::<FMA>(ell, rs, rs_lo, zs, pair0);
+    let delta = step.delta;
+    // dlat/dbeta = a b nu^2/|N|^2 and d2lat/dbeta2 = -2 (dlat/dbeta) (a^2 - b^2) s c/|N|^2 for the
+    // pair (c, s) of norm nu; beta* = beta0 - delta.
+    let inv_n2 = f0.inv_n * f0.inv_n;
+    let dlat = sc.ab * (1.0 + step.dn) * inv_n2;
+    let d2lat = -2.0 * dlat * sc.c2 * (s * c) * inv_n2;
+    let corr = f0.corr + (0.5 * d2lat * (delta * delta) - dlat * delta);
+    // The height is the distance to the tangent at the foot, H(beta), stationary at the root with
+    // H'' = -(dlat/dbeta) (|F'| + (dlat/dbeta) h), |F'| = |N|/nu: H* = H(beta0) - H'' delta^2/2.
+    let h_corr = 0.5 * dlat * (f0.n * (1.0 - 0.5 * step.dn) + dlat * f0.q) * (delta * delta);
+    let h = (f0.q + (f0.q_lo + h_corr)) * sc.unit;
+    let (nx, nz) = (f0.nx, f0.nz);
+    let ok = step.cert & (rs > FAST_MIN) & (zs > FAST_MIN) & (step.dn.abs() < 1e-9) & h.is_finite();
+    // The step's own bound, and the rounding of `corr` into the atan2's tail (2^-52 |corr|).
+    let err = root_error_bound(step.ad, sc.a * sc.inv_b) + TWO_M52 * corr.abs();
+    FastLane {
+        nx,
+        nz,
+        corr,
+        h,
+        err,
+        ok,
+    }
 }
 
-/// [`polish`] with an a-posteriori certificate instead of the fallback. With `d` the Newton step
+/// 2^-52.
+const TWO_M52: f64 = 1.0 / (1u64 << 52) as f64;
+
+/// What [`fast_lane`] returns: the normal `(nx, nz)` of the foot and the first-order change of its
+/// angle `corr` (the latitude is `atan2(nz, nx) + corr`), the height, a bound `err` (rad) on the
+/// error of that latitude from the root and the turn (the `atan2`'s own error and its final
+/// rounding come on top), and whether the certificate holds.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FastLane {
+    pub nx: f64,
+    pub nz: f64,
+    pub corr: f64,
+    pub h: f64,
+    pub err: f64,
+    pub ok: bool,
+}
+
+/// The Newton step of [`polish`] with an a-posteriori certificate instead of the fallback (the
+/// pair is not turned: the caller corrects the normal and the height for the step). With `d` the Newton step
 /// from beta0, `M = r + k z + 4 a e^2` bounds |g''| and |g'''| everywhere; if `4 |d| M <= |g'|`,
 /// then |g'| >= |g'(beta0)|/2 on `[beta0 - 2|d|, beta0 + 2|d|]`, the root lies there, and the
 /// first-order step leaves at most `2 (|g''(beta0)| + 2 |d| M) d^2 / |g'(beta0)|` (Newton's
@@ -455,7 +529,7 @@ fn polish_cert<const FMA: bool>(
     z: f64,
     c: f64,
     s: f64,
-) -> (Pair, bool) {
+) -> NewtonStep {
     let sc = &ell.s;
     let (p1, e1) = two_prod_x::<FMA>(rh, s);
     let e1 = e1 + rl * s;
@@ -475,23 +549,73 @@ fn polish_cert<const FMA: bool>(
     let inv_gp = 1.0 / gp;
     let d = g * inv_gp;
     let gpp = kz * c - rh * s + 4.0 * sc.ae2 * sc_hi;
-    let pair = newton_turn(c, s, dn, d, inv_gp, gpp);
+    // The root lies at beta0 - delta + O(d^3) (see `newton_turn`).
+    let delta = d + (0.5 * gpp) * (d * d) * inv_gp;
     let m = rh + kz + 4.0 * sc.ae2;
     let ad = d.abs();
     let agp = gp.abs();
     let cert = (ad <= 1e-6)
         & (4.0 * ad * m <= agp)
         & (2.0 * (gpp.abs() + 2.0 * ad * m) * (d * d) <= NEWTON_TOL * agp)
-        & (pair.c > 0.0)
-        & (pair.s > 0.0);
-    (pair, cert)
+        & (c + s * delta > 0.0)
+        & (s - c * delta > 0.0)
+        & (m <= MAX_M_OVER_GP * agp);
+    NewtonStep {
+        delta,
+        dn,
+        ad,
+        cert,
+    }
+}
+
+/// The certified Newton step of [`polish_cert`]: the root is at `beta0 - delta`, `dn` is the norm
+/// defect `c^2 + s^2 - 1` of the pair at beta0, `ad = |d|` the first-order step.
+#[derive(Debug, Clone, Copy)]
+struct NewtonStep {
+    delta: f64,
+    dn: f64,
+    ad: f64,
+    cert: bool,
+}
+
+/// The certificate of [`polish_cert`] also asks `M <= 4 |g'|` (every point of the benchmark sets and
+/// every public vector outside the core meets it), which bounds the constants of
+/// [`root_error_bound`].
+const MAX_M_OVER_GP: f64 = 4.0;
+
+/// Bound (rad) on the latitude of the pair turned by [`newton_turn`] against the exact one, for a
+/// step `d` (`ad = |d|`) that passed the certificate of [`polish_cert`]; `a_over_b` is `a/b`, the
+/// largest `d(lat)/d(beta) = a b/|N|^2`.
+///
+/// With `e = beta0 - beta*`, Taylor's theorem gives `e = d + (g''/(2g')) e^2 - g'''(xi) e^3/(6g')`.
+/// Write `A = |g''|/(2|g'|)` and `B = M/(6|g'|)` (`|g''|, |g'''| <= M`, so `A <= 2`, `B <= 2/3` under
+/// `M <= 4|g'|`). The certificate puts `|e| <= 2|d|`, so `|e - d| <= 4A d^2 + 8B|d|^3`, and the
+/// second-order step `delta = d + (g''/(2g')) d^2` leaves
+/// `|e - delta| <= A |e^2 - d^2| + B|e|^3 <= (12A^2 + 8B + 24AB|d|) |d|^3 <= 53.4 |d|^3`
+/// (`|d| <= 1e-6`). The latitude is then moved by the second-order Taylor step in beta, which
+/// leaves `|lat'''| |delta|^3/6`: with `q = a/b`, `lat' = q/w`, `w = 1 + (q^2 - 1) sin^2(beta)`,
+/// differentiating twice gives `|lat'''| <= 2 q (q^2 - 1)(1/w^2 + 4 cos^2(beta)/w^2) <= 10 q (q^2 - 1)`,
+/// so `(5/3) q (q^2 - 1) |delta|^3` (0.011 |d|^3 on WGS84, 56 |d|^3 for b/a = 0.3). The arithmetic adds: `g'` rounded to `2^-50.5 M` absolute and
+/// `d = g/g'` with two more roundings (relative `2^-50 M/|g'| <= 2^-48` on d), the product
+/// `(dlat/dbeta) delta` and its factors (`2^-51 |delta|`), and the double-double residual `g`
+/// (below `2^-103 M`, so `2^-101` on d): `6 * 2^-48 |d| + 2^-100` covers these. The factor 1.01
+/// absorbs the rounding of the bound.
+#[inline(always)]
+fn root_error_bound(ad: f64, a_over_b: f64) -> f64 {
+    const TWO_M48: f64 = 1.0 / (1u64 << 48) as f64;
+    const TWO_M100: f64 = TWO_M48 * TWO_M48 / (1u64 << 4) as f64;
+    let scale = 1.01 * a_over_b;
+    // 53.4 for the root, (5/3) q (q^2 - 1) for the third-order term of the latitude's step (|delta|
+    // is at most 1.000001 |d|, absorbed by 54 - 53.4).
+    let k3 = 54.0 + (5.0 / 3.0) * a_over_b * (a_over_b * a_over_b - 1.0);
+    (ad * (k3 * (ad * ad) + 6.0 * TWO_M48) + TWO_M100) * scale
 }
 
 /// Latitude and height from the reduced-latitude pair of the foot (general path).
 ///
-/// Latitude is `atan2(a s, b c)` on the double-double normal of [`finish_dd`], so it is the
-/// correct rounding of the exact latitude but for about 2^-100 relative: no division by cos, no
-/// arcsin. Where a component of the normal is below 1e-200 (the error-free products of the inlined
+/// Latitude is `atan2(a s, b c)` on the double-double normal of [`finish_dd`], within about 2^-65
+/// relative of the exact latitude before its single rounding: no division by cos, no arcsin.
+/// Where a component of the normal is below 1e-200 (the error-free products of the inlined
 /// `atan2` would underflow) libm's `atan2` of the rounded normal is used instead.
 #[inline]
 fn finish(ell: &Ellipsoid, rs: f64, rs_lo: f64, zs: f64, pair: Pair) -> (f64, f64) {
@@ -519,6 +643,32 @@ fn finish_dd<const FMA: bool>(
     zs: f64,
     pair: Pair,
 ) -> (f64, f64, f64, f64) {
+    let f = finish_dd_parts::<FMA>(ell, rs, rs_lo, zs, pair);
+    (f.nx, f.nz, f.corr, (f.q + f.q_lo) * ell.s.unit)
+}
+
+/// The pieces of [`finish_dd`]: the rounded normal, `corr`, the height in scaled units before its
+/// rounding (`q + q_lo`), and `|N|`, `1/|N|` (rounded).
+#[derive(Debug, Clone, Copy)]
+struct Finish {
+    nx: f64,
+    nz: f64,
+    corr: f64,
+    q: f64,
+    q_lo: f64,
+    n: f64,
+    inv_n: f64,
+}
+
+/// The body of [`finish_dd`].
+#[inline(always)]
+fn finish_dd_parts<const FMA: bool>(
+    ell: &Ellipsoid,
+    rs: f64,
+    rs_lo: f64,
+    zs: f64,
+    pair: Pair,
+) -> Finish {
     let sc = &ell.s;
     let Pair {
         c,
@@ -552,9 +702,16 @@ fn finish_dd<const FMA: bool>(
     let q = d_hi * inv_n;
     let (qn, qn_e) = two_prod_x::<FMA>(q, n);
     let r = ((d_hi - qn) - qn_e) + (d_lo - q * n_lo);
-    let h = (q + r * inv_n) * sc.unit;
     let corr = (nx * nz_lo - nz * nx_lo) * (inv_n * inv_n);
-    (nx, nz, corr, h)
+    Finish {
+        nx,
+        nz,
+        corr,
+        q,
+        q_lo: r * inv_n,
+        n,
+        inv_n,
+    }
 }
 
 /// Exact answer on the equatorial plane (`z = 0`, `r > 0`), `rs + rs_lo` in scaled units.
@@ -820,22 +977,6 @@ fn to_geodetic_staged_fma(ell: &Ellipsoid, input: &[Ecef], out: &mut [Geodetic])
     to_geodetic_staged_with::<true>(ell, input, out);
 }
 
-/// The staged kernel forced to Dekker's (`false`) or fused (`true`) products, for the tests that
-/// check both give the same bits (any length; `out` must be as long as `input`).
-#[doc(hidden)]
-pub fn to_geodetic_batch_with_fma(
-    ell: &Ellipsoid,
-    input: &[Ecef],
-    out: &mut [Geodetic],
-    fma: bool,
-) {
-    if fma {
-        to_geodetic_staged_with::<true>(ell, input, out);
-    } else {
-        to_geodetic_staged_with::<false>(ell, input, out);
-    }
-}
-
 /// The staged kernel with Dekker's (`false`) or fused (`true`) products.
 #[inline(always)]
 pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
@@ -844,7 +985,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
     out: &mut [Geodetic],
 ) {
     let (mut nxs, mut nzs, mut hs) = ([0.0; CHUNK], [0.0; CHUNK], [0.0; CHUNK]);
-    let mut corrs = [0.0; CHUNK];
+    let (mut corrs, mut errs) = ([0.0; CHUNK], [0.0; CHUNK]);
     let mut ok = [false; CHUNK];
     let (mut klat, mut klon) = ([0.0; CHUNK], [0.0; CHUNK]);
     let (mut tlat_hi, mut tlat_lo) = ([0.0; CHUNK], [0.0; CHUNK]);
@@ -854,6 +995,7 @@ pub(crate) fn to_geodetic_staged_with<const FMA: bool>(
             nxs: &mut nxs,
             nzs: &mut nzs,
             corrs: &mut corrs,
+            errs: &mut errs,
             hs: &mut hs,
             ok: &mut ok,
             klat: &mut klat,
@@ -875,6 +1017,7 @@ struct Scratch<'a> {
     nxs: &'a mut [f64; CHUNK],
     nzs: &'a mut [f64; CHUNK],
     corrs: &'a mut [f64; CHUNK],
+    errs: &'a mut [f64; CHUNK],
     hs: &'a mut [f64; CHUNK],
     ok: &'a mut [bool; CHUNK],
     klat: &'a mut [f64; CHUNK],
@@ -899,6 +1042,7 @@ fn staged_chunk<const FMA: bool>(
         nxs,
         nzs,
         corrs,
+        errs,
         hs,
         ok,
         klat,
@@ -927,14 +1071,14 @@ fn staged_chunk<const FMA: bool>(
             & fast
             & fused_ok(p.x, p.y);
         let r_lo = planar_radius_lo_unchecked_x::<FMA>(p.x, p.y, r);
-        let (nx, nz, corr, h, cert) =
-            fast_lane::<FMA>(ell, r * sc.inv_unit, r_lo * sc.inv_unit, z * sc.inv_unit);
-        nxs[i] = nx;
-        nzs[i] = nz;
-        corrs[i] = corr;
-        hs[i] = h;
-        ok[i] = good & cert;
-        klat[i] = atan2_index_f64(nz, nx);
+        let f = fast_lane::<FMA>(ell, r * sc.inv_unit, r_lo * sc.inv_unit, z * sc.inv_unit);
+        nxs[i] = f.nx;
+        nzs[i] = f.nz;
+        corrs[i] = f.corr;
+        hs[i] = f.h;
+        errs[i] = f.err;
+        ok[i] = good & f.ok;
+        klat[i] = atan2_index_f64(f.nz, f.nx);
         klon[i] = atan2_index_f64(p.y, p.x);
     }
     // Stage 3: latitude and longitude with the inlined atan2, its table gathered in a loop of its
@@ -950,7 +1094,9 @@ fn staged_chunk<const FMA: bool>(
     for i in 0..n {
         let p = pin[i];
         let (kt, kn) = (klat[i], klon[i]);
-        let lat_abs = atan2_rest::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i], corrs[i]);
+        let parts = atan2_parts::<FMA>(nzs[i], nxs[i], kt, tlat_hi[i], tlat_lo[i], corrs[i]);
+        let (lat_abs, decided) = fast_latitude_rounded(&parts, errs[i]);
+        ok[i] &= decided;
         nxs[i] = if p.z < 0.0 { -lat_abs } else { lat_abs };
         nzs[i] = atan2_rest::<FMA>(p.y, p.x, kn, tlon_hi[i], tlon_lo[i], 0.0);
     }

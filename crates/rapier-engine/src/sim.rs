@@ -416,6 +416,9 @@ pub fn run_within(
     deadline: Option<Instant>,
 ) -> Result<RapierRun, EngineError> {
     options.validate()?;
+    if let Some(why) = scenario.unsupported_in(options.coupling) {
+        return Err(EngineError::Unsupported(why));
+    }
     let assembly = match options.coupling {
         Coupling::Kinematic => Assembly::SpringEnergy,
         Coupling::Dynamic => Assembly::MinimumNorm,

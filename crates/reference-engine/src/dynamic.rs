@@ -51,7 +51,7 @@ use multibody::constraint::{
 };
 use multibody::integrator::{
     Budget, Dopri5, Dopri5Workspace, IntegrateError, OutputMode, Rk4, Rk4Workspace, Ros2,
-    Ros2Workspace, Stats,
+    Ros2Workspace, Ros34Pw2, Ros34Pw2Workspace, Stats,
 };
 use multibody::ModelError;
 use nalgebra::Vector3;
@@ -82,6 +82,17 @@ pub enum DynamicIntegrator {
         /// Step, s.
         dt: f64,
     },
+    /// The adaptive linearly implicit Rosenbrock-W method ROS34PW2 (order 3, embedded order 2)
+    /// with the same implicit treatment of the joint damping as [`DynamicIntegrator::Ros2`], at
+    /// these tolerances and largest step (s).
+    Ros34Pw2 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (SI state components).
+        atol: f64,
+        /// Largest step, s.
+        max_step: f64,
+    },
 }
 
 /// Options of [`simulate`]. [`DynamicOptions::from_scenario`] takes them from `scenario.sim`.
@@ -97,30 +108,48 @@ pub struct DynamicOptions {
     pub baumgarte: Baumgarte,
     /// Projection onto the weld manifold after each accepted step.
     pub projection: Projection,
+    /// Steps the linearly implicit integrators may keep one stage-equation operator for while
+    /// the step is unchanged ([`ConstrainedSystem::implicit_reuse`]).
+    pub implicit_reuse: usize,
     /// Wall-clock deadline, checked before every integrator step: past it the run ends with
     /// [`DynamicError::DeadlinePassed`] (a sweep's per-case budget).
     pub deadline: Option<std::time::Instant>,
 }
 
 /// Step budget of one run of the dynamic coupling (accepted plus rejected steps, any integrator).
-/// The default 8 s run takes 4393 DOPRI5 steps (4318 accepted, 75 rejected: the dampers hold the
-/// step near 2 ms), 2700 RK4 steps at 3 ms or 800 ROS2 steps at 10 ms; 50 000 is eleven times the
-/// default and, at 0.6 ms per step (measured on a loaded 2-core machine), ends a run that has gone
-/// stiff or runaway within about 30 s. A fixed-step run that would need more is refused before
-/// its first step.
+/// The default 8 s run takes 961 ROS34PW2 steps (922 accepted, 39 rejected), 4393 with DOPRI5
+/// (the dampers hold its step near 2 ms), 2700 RK4 steps at 3 ms or 800 ROS2 steps at 10 ms;
+/// 50 000 is eleven times the DOPRI5 run and, at 0.6 ms per DOPRI5 step (measured on a loaded
+/// 2-core machine), ends a run that has gone stiff or runaway within about 30 s. A fixed-step run
+/// that would need more is refused before its first step.
 pub const MAX_STEPS: usize = 50_000;
+
+/// The default [`DynamicOptions::implicit_reuse`]: one operator for up to 4 further steps of the
+/// same size (40 ms at 10 ms steps, over which the posture, `M`, `J` and the damping's `E^-1` move
+/// little).
+pub const IMPLICIT_REUSE: usize = 4;
 
 impl DynamicOptions {
     /// The scenario's integrator, tolerances, duration and output interval; Baumgarte off,
-    /// projection on.
+    /// projection on. `adaptive` is ROS34PW2 at `sim.implicit_rtol`, `sim.implicit_atol` and
+    /// `sim.max_step`; `dopri5` is DOPRI5 at `sim.rtol`, `sim.atol`, `sim.max_step`; `ros2` steps
+    /// at `sim.max_step`.
     pub fn from_scenario(scn: &Scenario) -> Self {
         let integrator = match scn.sim.integrator {
-            IntegratorKind::Adaptive => DynamicIntegrator::Adaptive {
+            IntegratorKind::Adaptive | IntegratorKind::Ros34pw2 => DynamicIntegrator::Ros34Pw2 {
+                rtol: scn.sim.implicit_rtol,
+                atol: scn.sim.implicit_atol,
+                max_step: scn.sim.max_step,
+            },
+            IntegratorKind::Dopri5 => DynamicIntegrator::Adaptive {
                 rtol: scn.sim.rtol,
                 atol: scn.sim.atol,
                 max_step: scn.sim.max_step,
             },
             IntegratorKind::Rk4 => DynamicIntegrator::Rk4 { dt: scn.sim.rk4_dt },
+            IntegratorKind::Ros2 => DynamicIntegrator::Ros2 {
+                dt: scn.sim.max_step,
+            },
         };
         Self {
             integrator,
@@ -128,6 +157,7 @@ impl DynamicOptions {
             output_interval: scn.sim.output_interval,
             baumgarte: Baumgarte::OFF,
             projection: Projection::default(),
+            implicit_reuse: IMPLICIT_REUSE,
             deadline: None,
         }
     }
@@ -182,6 +212,10 @@ pub enum DynamicError {
         /// Simulated time reached, s.
         t: f64,
     },
+    /// The scenario asks for what the dynamic coupling does not do
+    /// ([`Scenario::unsupported_in`]).
+    #[error("{0}")]
+    Unsupported(String),
     /// An option is out of range.
     #[error("dynamic option `{name}` = {value}: {problem}")]
     BadOption {
@@ -221,12 +255,16 @@ pub struct DynamicRun {
 /// Runs the dynamic coupling of `scn` with `opts`.
 pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, DynamicError> {
     check_options(opts)?;
+    if let Some(why) = scn.unsupported_in(scenario::Coupling::Dynamic) {
+        return Err(DynamicError::Unsupported(why));
+    }
     let astro = Astronaut::from_scenario(scn, BallJoints::Quaternion, true)?;
     let init = setup::initial_state(scn, &astro)?;
     let forcing = Sts49Forcing::new(scn, &astro)?;
     let mut sys = ConstrainedSystem::new(&astro.model, init.welds.clone(), forcing)?;
     sys.set_baumgarte(opts.baumgarte)?;
     sys.projection = opts.projection;
+    sys.implicit_reuse = opts.implicit_reuse;
     let mut y = init.y.clone();
     sys.project_state(&mut y)?;
 
@@ -283,16 +321,19 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                 r => r.map(|_| ()),
             }
         }
-        DynamicIntegrator::Rk4 { .. } | DynamicIntegrator::Ros2 { .. } => {
+        DynamicIntegrator::Rk4 { .. }
+        | DynamicIntegrator::Ros2 { .. }
+        | DynamicIntegrator::Ros34Pw2 { .. } => {
             // Fixed steps: one output interval at a time, recording in between. The first
             // derivative of the next step is at the recorded state, so the recording's evaluation
             // is reused (no extra cost).
             let mut rk4_ws = Rk4Workspace::new(y.len());
             let mut ros2_ws = Ros2Workspace::new(y.len());
+            let mut ros34_ws = Ros34Pw2Workspace::new(y.len());
             rec.record(&mut sys, &astro, t_out[0], &y)?;
             let mut out = Ok(());
             for w in t_out.windows(2) {
-                let budget = budget.after(stats.accepted);
+                let budget = budget.after(stats.accepted + stats.rejected);
                 let r = match opts.integrator {
                     DynamicIntegrator::Rk4 { dt } => Rk4 { h: dt }.integrate_within(
                         &mut sys,
@@ -306,6 +347,27 @@ pub fn simulate(scn: &Scenario, opts: &DynamicOptions) -> Result<DynamicRun, Dyn
                     DynamicIntegrator::Ros2 { dt } => Ros2 { h: dt }.integrate_within(
                         &mut sys,
                         &mut ros2_ws,
+                        w[0],
+                        &mut y,
+                        &w[1..],
+                        budget,
+                        |_, _, _| {},
+                    ),
+                    // One output interval per call, the controller's step carried over.
+                    DynamicIntegrator::Ros34Pw2 {
+                        rtol,
+                        atol,
+                        max_step,
+                    } => Ros34Pw2 {
+                        rtol,
+                        atol,
+                        h_max: max_step,
+                        h_init: ros34_ws.next_step(),
+                        ..Ros34Pw2::default()
+                    }
+                    .integrate_within(
+                        &mut sys,
+                        &mut ros34_ws,
                         w[0],
                         &mut y,
                         &w[1..],
@@ -463,9 +525,9 @@ impl Recorder {
 /// intervals, before any is taken.
 fn check_fixed_steps(o: &DynamicOptions, n_out: usize) -> Result<(), DynamicError> {
     let (h, field) = match o.integrator {
-        DynamicIntegrator::Adaptive { .. } => return Ok(()),
+        DynamicIntegrator::Adaptive { .. } | DynamicIntegrator::Ros34Pw2 { .. } => return Ok(()),
         DynamicIntegrator::Rk4 { dt } => (dt, "sim.rk4_dt"),
-        DynamicIntegrator::Ros2 { dt } => (dt, "ROS2 step"),
+        DynamicIntegrator::Ros2 { dt } => (dt, "sim.max_step"),
     };
     let per_interval = (o.output_interval / h * (1.0 - 1e-12)).ceil().max(1.0);
     let steps = per_interval * n_out as f64;
@@ -504,6 +566,11 @@ fn check_options(o: &DynamicOptions) -> Result<(), DynamicError> {
     }
     match o.integrator {
         DynamicIntegrator::Adaptive {
+            rtol,
+            atol,
+            max_step,
+        }
+        | DynamicIntegrator::Ros34Pw2 {
             rtol,
             atol,
             max_step,

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+pub mod angles;
 pub mod dupkeys;
 pub mod edit;
 mod error;
@@ -7,6 +8,7 @@ mod model;
 pub mod raw;
 pub mod validate;
 
+pub use angles::{ryp_matrix, ryp_principal, BallReadback};
 pub use edit::{
     apply_overrides, bare_numbers, get_value, quantities, set_value, to_canonical_text, QuantityRow,
 };
@@ -19,6 +21,14 @@ pub use validate::combine_parts;
 /// when the scenario is validated, before an engine allocates them (the STS-49 scenario records
 /// 801; docs/limits.md).
 pub const MAX_OUTPUT_SAMPLES: usize = 200_000;
+
+/// Relative tolerance of the dynamic coupling's adaptive Rosenbrock-W method when the scenario
+/// has no `sim.implicit_rtol`: with [`DEFAULT_IMPLICIT_ATOL`] the 8 s default run keeps the bar's
+/// centre of mass within 1e-6 m of a converged reference (docs/benchmarks.md, "Work-precision").
+pub const DEFAULT_IMPLICIT_RTOL: f64 = 1e-5;
+
+/// Absolute tolerance (SI state components) paired with [`DEFAULT_IMPLICIT_RTOL`].
+pub const DEFAULT_IMPLICIT_ATOL: f64 = 1e-7;
 
 pub const FORMAT: &str = "eva-sandbox scenario 1";
 
@@ -46,6 +56,22 @@ impl Scenario {
             message: e.to_string(),
         })?;
         validate::validate(&raw, origin)
+    }
+
+    /// Why this scenario cannot run in `coupling`, naming the field, or `None`. The one case:
+    /// `sim.on_capture_loss = "continue"` is supported in the kinematic coupling only; the dynamic
+    /// coupling stops at a capture loss (docs/model.md, "Capture loss"). The file's own
+    /// `sim.coupling` is checked when it is validated; engines check the coupling they are asked
+    /// to run, which the command line may choose.
+    pub fn unsupported_in(&self, coupling: Coupling) -> Option<String> {
+        (coupling == Coupling::Dynamic && self.sim.on_capture_loss == OnCaptureLoss::Continue).then(
+            || {
+                "sim.on_capture_loss = \"continue\": supported in the kinematic coupling only; the \
+                 dynamic coupling stops at a capture loss (set it to \"stop\" or run the kinematic \
+                 coupling)"
+                    .to_string()
+            },
+        )
     }
 }
 

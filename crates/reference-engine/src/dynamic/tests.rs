@@ -39,12 +39,27 @@ fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
     const TOL_ROS2_BAR: f64 = 2e-4; // m
     const TOL_ROS2_ANGLE: f64 = 2e-4; // rad
     let scn = scenario();
-    let reference = simulate(&scn, &DynamicOptions::from_scenario(&scn)).unwrap();
+    let mut dopri5 = DynamicOptions::from_scenario(&scn);
+    dopri5.integrator = DynamicIntegrator::Adaptive {
+        rtol: scn.sim.rtol,
+        atol: scn.sim.atol,
+        max_step: scn.sim.max_step,
+    };
+    let reference = simulate(&scn, &dopri5).unwrap();
     let ros2 = |dt: f64| {
         let mut o = DynamicOptions::from_scenario(&scn);
         o.integrator = DynamicIntegrator::Ros2 { dt };
         simulate(&scn, &o).unwrap()
     };
+    // The default (ROS34PW2 at sim.implicit_rtol / implicit_atol): the bar within 1e-6 m of
+    // DOPRI5 at the scenario tolerance over the run (measured 4.8e-7 m; DOPRI5 itself is within
+    // 3e-10 m of DOPRI5 at rtol 1e-11), closure to round-off.
+    const TOL_DEFAULT_BAR: f64 = 1e-6; // m
+    let default = simulate(&scn, &DynamicOptions::from_scenario(&scn)).unwrap();
+    assert!(matches!(
+        DynamicOptions::from_scenario(&scn).integrator,
+        DynamicIntegrator::Ros34Pw2 { .. }
+    ));
     let (r10, r2) = (ros2(0.01), ros2(0.0025));
     let rs = &reference.trajectory.samples;
     let v_ref = rs.last().unwrap().satellite.velocity.x;
@@ -90,7 +105,12 @@ fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
     );
     assert_eq!(reference.nv, 43);
     assert!((last.t - scn.sim.duration).abs() < 1e-12);
-    for run in [&reference, &r10, &r2] {
+    assert!(
+        e_bar(&default) < TOL_DEFAULT_BAR,
+        "default integrator: bar off by {} m",
+        e_bar(&default)
+    );
+    for run in [&reference, &r10, &r2, &default] {
         assert!(
             run.max_closure_position < TOL_CLOSURE,
             "{}",
@@ -272,4 +292,76 @@ fn bad_options_name_the_field() {
         err.to_string(),
         "dynamic option `rk4_dt` = 0: must be finite and > 0"
     );
+}
+
+/// Eqs. 6-7 on a ball joint past 90 deg of yaw: the right wrist at (10, 100, 20) deg, 23 deg past
+/// its 77 deg yaw stop, moving at (0.1, -0.2, 0.3) rad/s. The forcing's generalised torques on the
+/// wrist's angular velocity are `E^-T` times the analytic angle torques, stop included (the
+/// principal read-back, (-170, 80, -160) deg, gives torques tens of N m away).
+#[test]
+fn ball_joint_torques_past_90_deg_of_yaw_are_the_analytic_eq_6_7() {
+    // Round-off of the read-back and of E^-T at cos(yaw) = -0.17 on torques of ~100 N m.
+    const TOL_TORQUE: f64 = 1e-9;
+    let scn = scenario();
+    let astro = Astronaut::from_scenario(&scn, BallJoints::Quaternion, true).unwrap();
+    let model = &astro.model;
+    let ji = astro
+        .joints
+        .iter()
+        .position(|j| j.name == "r_wrist")
+        .unwrap();
+    let (wrist, spec) = (&astro.joints[ji], &scn.astronaut.joints[ji]);
+    let x = [10f64.to_radians(), 100f64.to_radians(), 20f64.to_radians()];
+    let rate = [0.1, -0.2, 0.3];
+    assert!(x[1] > spec.limits[1].1, "yaw is past the stop");
+    let mut angles = astro.initial_angles();
+    let mut rates = DVector::zeros(angles.len());
+    for k in 0..3 {
+        angles[wrist.idx_angle + k] = x[k];
+        rates[wrist.idx_angle + k] = rate[k];
+    }
+    let q = astro.q_from_angles(&angles);
+    let v = astro.v_from_angle_rates(&angles, &rates);
+    let back = astro.angles_from_q(&q);
+    for k in 0..3 {
+        assert!((back[wrist.idx_angle + k] - x[k]).abs() < 1e-12, "{back:?}");
+    }
+    let mut ws = Workspace::new(model);
+    forward_kinematics_velocity(model, &mut ws, &q, &v);
+    let mut forcing = Sts49Forcing::new(&scn, &astro).unwrap();
+    let mut tau = DVector::zeros(model.nv);
+    let mut f_ext = vec![SpatialForce::zero(); model.n_bodies()];
+    forcing.apply(0.0, model, &ws, &q, &v, &mut tau, &mut f_ext);
+    // Eq. 6 always, eq. 7 past a limit, written out.
+    let analytic = |x: [f64; 3]| -> Vector3<f64> {
+        Vector3::from_fn(|k, _| {
+            let (lo, hi) = spec.limits[k];
+            let stop = if x[k] > hi {
+                -scn.astronaut.k_stop * (x[k] - hi)
+            } else if x[k] < lo {
+                -scn.astronaut.k_stop * (x[k] - lo)
+            } else {
+                0.0
+            };
+            -spec.stiffness * (x[k] - spec.bias[k]) - spec.damping * rate[k] + stop
+        })
+    };
+    let e_inv_t = |x: [f64; 3]| {
+        ::astronaut::ryp_rate_matrix(x[0], x[1], x[2])
+            .try_inverse()
+            .unwrap()
+            .transpose()
+    };
+    let expected = e_inv_t(x) * analytic(x);
+    let got = Vector3::new(tau[wrist.idx_v], tau[wrist.idx_v + 1], tau[wrist.idx_v + 2]);
+    let scale = expected.amax();
+    assert!(scale > 100.0, "the stop is loaded: {expected}");
+    assert!(
+        (got - expected).amax() < TOL_TORQUE * scale,
+        "{got} vs {expected}"
+    );
+    // The principal triple (yaw 80 deg, inside the range, roll 170 deg past its stop) is
+    // another torque altogether.
+    let p = scenario::ryp_principal(&::astronaut::ryp_matrix(x[0], x[1], x[2]));
+    assert!((e_inv_t(p) * analytic(p) - expected).amax() > 10.0);
 }
