@@ -1,6 +1,7 @@
 //! Workspace integration tests: one binary, one module per concern.
 mod actuation;
 mod architecture;
+mod bad_input;
 mod capture;
 mod mjcf_scene;
 mod rapier;

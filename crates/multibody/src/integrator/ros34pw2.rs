@@ -23,7 +23,9 @@
 // Index loops mirror the stage formulas component by component.
 #![allow(clippy::needless_range_loop)]
 
-use super::{all_finite, check_inputs, IntegrateError, LinearlyImplicit, Stats};
+use super::{
+    all_finite, check_inputs, non_finite, Budget, IntegrateError, LinearlyImplicit, Stats,
+};
 
 /// Coefficients of ROS34PW2 as published (Rang & Angermann 2005): `gamma`, `alpha_ij`,
 /// `gamma_ij` (the off-diagonal `Gamma`), `b`, `bhat`.
@@ -318,6 +320,26 @@ impl Ros34Pw2 {
         t0: f64,
         y: &mut [f64],
         t_out: &[f64],
+        callback: F,
+    ) -> Result<Stats, IntegrateError>
+    where
+        S: LinearlyImplicit + ?Sized,
+        F: FnMut(usize, f64, &[f64]),
+    {
+        self.integrate_within(sys, ws, t0, y, t_out, Budget::UNLIMITED, callback)
+    }
+
+    /// [`Self::integrate`] within `budget` as well as [`Ros34Pw2::max_steps`] (see
+    /// [`Budget`]); a non-finite state or derivative is reported by its component.
+    #[allow(clippy::too_many_arguments)] // `integrate`'s arguments plus the budget
+    pub fn integrate_within<S, F>(
+        &self,
+        sys: &mut S,
+        ws: &mut Ros34Pw2Workspace,
+        t0: f64,
+        y: &mut [f64],
+        t_out: &[f64],
+        budget: Budget,
         mut callback: F,
     ) -> Result<Stats, IntegrateError>
     where
@@ -353,13 +375,14 @@ impl Ros34Pw2 {
                     steps: stats.accepted + stats.rejected,
                 });
             }
+            budget.check(t, stats.accepted + stats.rejected)?;
             // f(t, y) at every attempt: after a projection or a rejection the stages have moved on
             // (a system that caches its last evaluation makes the repeat after a recorded output
             // free).
             sys.derivative(t, y, &mut ws.f);
             stats.evaluations += 1;
-            if !all_finite(y) || !all_finite(&ws.f) {
-                return Err(IntegrateError::NonFinite { t });
+            if let Some(e) = non_finite(t, y, &ws.f) {
+                return Err(e);
             }
             let target = t_out[out_idx];
             let landing = t + 1.01 * h >= target;
@@ -390,8 +413,8 @@ impl Ros34Pw2 {
                 last_rejected = false;
                 y.copy_from_slice(&ws.y_new);
                 sys.project(t_new, y);
-                if !all_finite(y) {
-                    return Err(IntegrateError::NonFinite { t });
+                if let Some(e) = non_finite(t, y, &[]) {
+                    return Err(e);
                 }
                 while out_idx < t_out.len() && t_out[out_idx] <= t_new {
                     callback(out_idx, t_new, y);
