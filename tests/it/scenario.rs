@@ -582,6 +582,49 @@ fn calibrated_variant_loads_and_changes_one_constant() {
 }
 
 #[test]
+fn calibrated_variants_change_only_their_fitted_parameters() {
+    // `sandbox calibrate` writes the default scenario with its fitted parameters (the paths its
+    // report lists) and the coupling it was fitted in; everything else stays the published set.
+    for (text, fit, coupling) in [
+        (
+            include_str!("../../assets/sts49-calibrated-kinematic.json"),
+            include_str!("../../assets/sts49-calibrated-kinematic.fit.json"),
+            "kinematic",
+        ),
+        (
+            include_str!("../../assets/sts49-calibrated-dynamic.json"),
+            include_str!("../../assets/sts49-calibrated-dynamic.fit.json"),
+            "dynamic",
+        ),
+    ] {
+        let s = Scenario::from_json_str(text, coupling).unwrap();
+        assert_eq!(s.sim.coupling.name(), coupling);
+        let fit: Value = serde_json::from_str(fit).unwrap();
+        let mut fitted: Vec<String> = fit["parameters"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|p| p["value"] != p["before"])
+            .map(|p| p["path"].as_str().unwrap().to_string())
+            .collect();
+        if coupling != "kinematic" {
+            fitted.push("sim.coupling".into());
+        }
+        fitted.sort();
+        let mut diff = Vec::new();
+        differing_values(
+            &asset_value(),
+            &serde_json::from_str(text).unwrap(),
+            "",
+            &mut diff,
+        );
+        diff.sort();
+        assert_eq!(diff, fitted, "{coupling}");
+        assert!(fitted.len() >= 3, "{coupling}: {fitted:?}");
+    }
+}
+
+#[test]
 fn every_number_has_a_unit_and_a_source() {
     // The developers' guide: every number of the paper lives in assets/ with its source noted.
     assert_eq!(scenario::bare_numbers(ASSET).unwrap(), Vec::<String>::new());
