@@ -262,11 +262,20 @@ pub fn run_frames(
     })
 }
 
-/// The right ankle centre at t = 0 (world, m) and the right foot's mass, centre of mass (foot
-/// frame) and long-axis moment, from the astronaut model's `r_foot` body.
-pub fn right_foot_at_start(
-    scn: &Scenario,
-) -> Result<(Vector3<f64>, (f64, Vector3<f64>, f64)), ReplayError> {
+/// What the drawing of the right foot needs from the model's `r_foot` body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootInertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the foot frame (at the ankle centre), m.
+    pub com: Vector3<f64>,
+    /// Moment about the foot's long axis (x, heel to toe), kg m^2.
+    pub i_long: f64,
+}
+
+/// The right ankle centre at t = 0 (world, m) and the right foot's inertia, from the astronaut
+/// model's `r_foot` body.
+pub fn right_foot_at_start(scn: &Scenario) -> Result<(Vector3<f64>, FootInertia), ReplayError> {
     let astro = Astronaut::from_scenario(scn, BallJoints::Quaternion, false)?;
     let mut ws = Workspace::new(&astro.model);
     let q = astro.q_from_angles(&astro.initial_angles());
@@ -275,6 +284,10 @@ pub fn right_foot_at_start(
     let inertia = &astro.model.bodies[foot].inertia;
     Ok((
         ws.world_from_body[foot].translation,
-        (inertia.mass, inertia.com, inertia.inertia_com[(0, 0)]),
+        FootInertia {
+            mass: inertia.mass,
+            com: inertia.com,
+            i_long: inertia.inertia_com[(0, 0)],
+        },
     ))
 }

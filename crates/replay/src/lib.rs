@@ -80,7 +80,7 @@ pub fn scene_bodies(scn: &Scenario) -> Result<Vec<BodyVisual>, ReplayError> {
     bodies.push(BodyVisual {
         name: "r_foot".into(),
         role: Role::Astronaut,
-        shapes: scene::foot_shapes(foot.0, &foot.1, foot.2),
+        shapes: scene::foot_shapes(foot.mass, &foot.com, foot.i_long),
         colors: vec![[0.55, 0.55, 0.6]],
     });
     bodies.push(scene::bar_visual(scn));
@@ -98,7 +98,7 @@ pub fn force_scale(max_force: f64) -> f64 {
         if max_force / n <= 1.5 {
             break;
         }
-        n = [2.0, 2.5, 2.0][k % 3] * n;
+        n *= [2.0, 2.5, 2.0][k % 3];
     }
     1.0 / n
 }

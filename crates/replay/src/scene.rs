@@ -294,7 +294,7 @@ pub fn satellite_visual(scn: &Scenario) -> BodyVisual {
 /// `right_ankle` is the right ankle centre at t = 0 (world, m).
 pub fn restraint_visual(
     right_ankle: &Vector3<f64>,
-    foot: Option<(f64, Vector3<f64>, f64)>,
+    foot: Option<crate::frames::FootInertia>,
 ) -> BodyVisual {
     let mut shapes = Vec::new();
     let mut colors = Vec::new();
@@ -305,8 +305,8 @@ pub fn restraint_visual(
         h: [0.2, 0.01, 0.5 * right_ankle.z.abs() + 0.15],
     });
     colors.push(BOOT);
-    if let Some((m, com, i_long)) = foot {
-        for s in foot_shapes(m, &com, i_long) {
+    if let Some(f) = foot {
+        for s in foot_shapes(f.mass, &f.com, f.i_long) {
             shapes.push(s);
             colors.push(BOOT);
         }

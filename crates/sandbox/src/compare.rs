@@ -3,7 +3,8 @@
 //! itself is [`engines::convergence`]; this module prints, plots and writes).
 //!
 //! Both engines run the coupling given by `--coupling` (default kinematic). Output: a printed
-//! table, `compare.json` and `compare_overlay.{svg,png}` in `--out`.
+//! table, `compare.json`, the two runs overlaid in `replay.html` and `compare_overlay.{svg,png}` in
+//! `--out`.
 
 use std::path::PathBuf;
 
@@ -318,12 +319,25 @@ pub fn run(args: CompareArgs) -> Result<()> {
         "compare.json",
         &(serde_json::to_string_pretty(&json)? + "\n"),
     )?;
+    // Both engines in one 3D replay page (reference first, rapier tinted).
+    let labels = [
+        format!("reference engine ({})", out.path().display()),
+        format!("rapier engine ({})", out.path().display()),
+    ];
+    crate::replay::write_overlay(
+        &out,
+        [
+            (labels[0].as_str(), &reference),
+            (labels[1].as_str(), &rapier.trajectory),
+        ],
+        s,
+    )?;
     if !args.no_plots {
         overlay(&reference, &rapier.trajectory, out.path())?;
     }
     println!();
     println!(
-        "wrote {}/ (compare.json{})",
+        "wrote {}/ (compare.json, replay.html{})",
         out.path().display(),
         if args.no_plots {
             ""

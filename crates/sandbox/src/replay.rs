@@ -138,3 +138,18 @@ pub fn write_for_run(
     .context("writing the replay page")?;
     out.write_text(REPLAY_FILE, &html)
 }
+
+/// The replay page of two runs of one scenario (for example both engines), written into `out`.
+pub fn write_overlay(
+    out: &OutputDir,
+    runs: [(&str, &Trajectory); 2],
+    scenario: &Scenario,
+) -> Result<PathBuf> {
+    let inputs = runs.map(|(label, trajectory)| replay::RunInput {
+        label,
+        scenario,
+        trajectory,
+    });
+    let html = replay::replay_html(&inputs).context("writing the replay page")?;
+    out.write_text(REPLAY_FILE, &html)
+}
