@@ -14,7 +14,7 @@ pub use mjcf::astronaut_mjcf;
 pub use mjcf_scene::{scene_mjcf, SceneMjcf, SceneState};
 pub use tree::{
     AnatomicalJointKind, Astronaut, AstronautFrames, AstronautJoint, AstronautSpec, BallJoints,
-    FreeBodySpec, JointSpec, SegmentSpec,
+    FreeBodySpec, JointSpec, SegmentSpec, EULER_CHAIN_MIN_COS_YAW,
 };
 
 #[cfg(test)]

@@ -248,7 +248,12 @@ pub fn run(args: RunArgs) -> Result<()> {
     );
     crate::replay::write_for_run(&out, &label, s, &engine_run.trajectory)?;
     if !args.no_plots {
-        crate::plots_sts49::write_all(&engine_run.series, &engine_run.extra_plots, out.path())?;
+        crate::plots_sts49::write_all(
+            &engine_run.series,
+            &engine_run.extra_plots,
+            &published,
+            out.path(),
+        )?;
     }
     let _ = writeln!(text);
     let _ = writeln!(
