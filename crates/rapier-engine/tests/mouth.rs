@@ -28,6 +28,7 @@ fn the_mouth_gate_is_the_same_function_as_the_reference_engines() {
             radius: [None, None],
             gate: [true, true],
         },
+        time: 1.0,
     };
     let (mut inside, mut outside) = (0, 0);
     for i in 0..=40 {
@@ -46,6 +47,7 @@ fn the_mouth_gate_is_the_same_function_as_the_reference_engines() {
         let rapier = forces(&s, &bar, &sat, &inputs);
         let reference = task_physics::task_forces(
             &s,
+            inputs.time,
             &bar.state(),
             &sat.state(),
             &inputs.shoulder_mid,

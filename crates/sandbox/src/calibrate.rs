@@ -239,8 +239,10 @@ pub fn calibrate(args: CalibrateArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("out/calibrate-{}", args.coupling.name())));
     let out = crate::output::OutputDir::create(&out_dir)?;
-    out.write_text("fit.json", &full_json)?;
-    out.write_text("summary.json", &summary_json)?;
+    let stage = out.stage()?;
+    stage.write_text("fit.json", &full_json)?;
+    stage.write_text("summary.json", &summary_json)?;
+    stage.commit(&[])?;
     crate::atomic::write(&calibrated_file, calibrated.as_bytes())?;
     crate::atomic::write(&fit_path(&calibrated_file), lean_json.as_bytes())?;
     println!(

@@ -329,7 +329,7 @@ pub fn run(args: CompareArgs) -> Result<()> {
         format!("rapier engine ({})", out.path().display()),
     ];
     crate::replay::write_overlay(
-        &out,
+        stage.path(),
         [
             (labels[0].as_str(), &reference),
             (labels[1].as_str(), &rapier.trajectory),

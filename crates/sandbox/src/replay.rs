@@ -12,7 +12,6 @@ use scenario::Scenario;
 use task_physics::Trajectory;
 
 use crate::inputs::load_scenario;
-use crate::output::OutputDir;
 
 /// File name of the replay page.
 pub const REPLAY_FILE: &str = "replay.html";
@@ -123,9 +122,9 @@ pub fn run(args: ReplayArgs) -> Result<()> {
     Ok(())
 }
 
-/// The replay page of a run just made, written into its output directory.
+/// The replay page of a run just made, written into `dir` (the run's staging directory).
 pub fn write_for_run(
-    out: &OutputDir,
+    dir: &Path,
     label: &str,
     scenario: &Scenario,
     trajectory: &Trajectory,
@@ -136,12 +135,12 @@ pub fn write_for_run(
         trajectory,
     }])
     .context("writing the replay page")?;
-    out.write_text(REPLAY_FILE, &html)
+    write_page(dir, &html)
 }
 
-/// The replay page of two runs of one scenario (for example both engines), written into `out`.
+/// The replay page of two runs of one scenario (for example both engines), written into `dir`.
 pub fn write_overlay(
-    out: &OutputDir,
+    dir: &Path,
     runs: [(&str, &Trajectory); 2],
     scenario: &Scenario,
 ) -> Result<PathBuf> {
@@ -151,5 +150,11 @@ pub fn write_overlay(
         trajectory,
     });
     let html = replay::replay_html(&inputs).context("writing the replay page")?;
-    out.write_text(REPLAY_FILE, &html)
+    write_page(dir, &html)
+}
+
+fn write_page(dir: &Path, html: &str) -> Result<PathBuf> {
+    let path = dir.join(REPLAY_FILE);
+    crate::atomic::write(&path, html.as_bytes())?;
+    Ok(path)
 }

@@ -294,7 +294,7 @@ pub fn run(args: RunArgs) -> Result<()> {
         summary.coupling,
         out.path().display()
     );
-    crate::replay::write_for_run(&out, &label, s, &engine_run.trajectory)?;
+    crate::replay::write_for_run(stage.path(), &label, s, &engine_run.trajectory)?;
     if !args.no_plots {
         crate::plots_sts49::write_all(
             &engine_run.series,
