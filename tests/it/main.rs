@@ -1,5 +1,4 @@
 //! Workspace integration tests: one binary, one module per concern.
-mod actuation;
 mod architecture;
 mod bad_input;
 mod capture;

@@ -91,11 +91,8 @@ fn rapier_dynamic_coupling_agrees_with_the_reference() {
     let reference = reference_engine::dynamic::simulate(&s, &d)
         .expect("reference run")
         .trajectory;
-    // The default dynamic options (dt = 2 ms, 1 solver iteration, revolute-chain balls), with the
-    // arm muscles cancelling eq. 6 (docs/model.md, "Muscle actuation"): measured 3 ms (contact
-    // times), 1.49 % (velocity), 0.08 % (rates), 1.5 mm (bar RMS). With the passive joints alone
-    // (arms damped by b = 20 N m s/rad) it was 1.9 ms, 0.45 %, 1e-5, 0.12 mm: the undamped arms
-    // carry the bar's motion, and rapier's explicit task loads (first order in dt) cost more.
+    // The default dynamic options (dt = 2 ms, 1 solver iteration, revolute-chain balls):
+    // measured 1.9 ms (contact times), 0.45 % (velocity), 1e-5 (rates), 0.12 mm (bar RMS).
     let o = RapierOptions {
         contact_geometry: ContactGeometry::Analytic,
         ..RapierOptions::for_coupling(Coupling::Dynamic)
@@ -106,9 +103,9 @@ fn rapier_dynamic_coupling_agrees_with_the_reference() {
         &c,
         &Thresholds {
             contact_time: 0.02,
-            velocity_rel: 0.03,
+            velocity_rel: 0.01,
             rates_rel: 0.005,
-            bar_position_rms: 3e-3,
+            bar_position_rms: 1e-3,
         },
     );
 }

@@ -97,12 +97,6 @@ fn to_engine_run(s: &Scenario, origin: &str, run: &RapierRun) -> Result<EngineRu
     let extra = crate::run::extra_series(&run.trajectory);
     // The same inverse-dynamics pass as the reference engine's, on rapier's trajectory.
     let torques_csv = match crate::torques::attach_torques(s, &run.trajectory, &mut series) {
-        // The dynamic coupling's muscle motors beside the inverse-dynamics pass.
-        Ok(csv) if !run.motor_torques.is_empty() => Some(crate::torques::append_motor_columns(
-            &csv,
-            &s.astronaut.dof_names(),
-            &run.motor_torques,
-        )?),
         Ok(csv) => Some(csv),
         Err(e) => {
             eprintln!("warning: no joint torques for the rapier run: {e:#}");

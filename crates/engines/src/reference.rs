@@ -48,8 +48,8 @@ fn simulate_dynamic(
     opts: &SimOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<EngineRun> {
-    use reference_engine::dynamic::{self, DynamicOptions};
-    let mut o = match opts.integrator {
+    use reference_engine::dynamic::{self, DynamicIntegrator, DynamicOptions};
+    let o = match opts.integrator {
         Some(kind) => {
             let mut with = s.clone();
             with.sim.integrator = kind;
@@ -57,6 +57,7 @@ fn simulate_dynamic(
         }
         None => DynamicOptions::from_scenario(s),
     };
+    let mut o = o;
     if let Some(t) = opts.stop_at {
         o.duration = o.duration.min(t);
     }
@@ -74,7 +75,19 @@ fn simulate_dynamic(
         capture_watch: Some(task_physics::CaptureWatch::new(&s.contact)),
     };
     let mut series = RunSeries::from_trajectory(&traj, &meta);
-    let extra = extra_series(&traj);
+    let mut extra = extra_series(&traj);
+    extra.hand_received_normal = traj
+        .samples
+        .iter()
+        .map(|x| {
+            let n = x
+                .hand
+                .push
+                .try_normalize(1e-300)
+                .unwrap_or_else(nalgebra::Vector3::x);
+            x.hand.received.dot(&n)
+        })
+        .collect();
     let max_diff = traj
         .samples
         .iter()

@@ -65,13 +65,6 @@ pub fn extra_series(traj: &Trajectory) -> ExtraSeries {
         extra.friction_right.push(smp.contact[1].f_t.abs());
         extra.hand_tangential_left.push(smp.hand.left.norm());
         extra.hand_tangential_right.push(smp.hand.right.norm());
-        // The received force along the commanded push (the kinematic coupling receives F_H).
-        let n = smp
-            .hand
-            .push
-            .try_normalize(1e-300)
-            .unwrap_or_else(nalgebra::Vector3::x);
-        extra.hand_received_normal.push(smp.hand.received.dot(&n));
     }
     extra
 }

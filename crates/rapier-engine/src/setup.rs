@@ -148,12 +148,7 @@ pub fn initial_state(
     // Satellite: ring plane `gap` beyond the apexes, spin axis through the wheel centre.
     let apex_x = (bar_pose * Point3::from(scenario.bar.guide_left_body)).x;
     let ring = &scenario.satellite.ring;
-    // The gap of the coupling this assembly serves (`Scenario::gap_for`).
-    let coupling = match assembly {
-        Assembly::SpringEnergy => scenario::Coupling::Kinematic,
-        Assembly::MinimumNorm => scenario::Coupling::Dynamic,
-    };
-    let ring_plane_x = apex_x + scenario.gap_for(coupling);
+    let ring_plane_x = apex_x + scenario.initial.gap;
     // Ring centre in body frame is at body x = centre_body.x; the body is parallel to the world.
     let sat_pos = Vector3::new(
         ring_plane_x - ring.centre_body.x,

@@ -22,8 +22,8 @@ use std::time::Instant;
 
 use nalgebra::{DVector, Isometry3, Matrix3, Point3, Vector3};
 use rapier3d_f64::dynamics::{
-    FixedJointBuilder, GenericJoint, ImpulseJointHandle, JointAxis, MassProperties, MotorModel,
-    RigidBodyBuilder, RigidBodyHandle, RigidBodySet,
+    FixedJointBuilder, GenericJoint, ImpulseJointHandle, MassProperties, RigidBodyBuilder,
+    RigidBodyHandle, RigidBodySet,
 };
 use rapier3d_f64::geometry::{ColliderBuilder, ColliderHandle, InteractionGroups};
 use rapier3d_f64::pipeline::PhysicsWorld;
@@ -83,11 +83,6 @@ pub struct RapierRun {
     /// Where the capture was lost ([`task_physics::CaptureWatch`] at the output instants); the run
     /// stops at that output instant.
     pub capture_lost: Option<CaptureLoss>,
-    /// Dynamic coupling: per sample, the muscle torques applied over the step that starts at it
-    /// (anatomical dof order, N m; 0 on a dof without muscle; NaN after the last step): each
-    /// motor's torque from its impulse plus the muscles' damping share `c b q'`, which acts
-    /// through the joint damping. Empty in the kinematic coupling.
-    pub motor_torques: Vec<Vec<f64>>,
 }
 
 impl RapierRun {
@@ -608,7 +603,6 @@ fn run_kinematic(
         ik_failures,
         ik_iterations,
         capture_lost,
-        motor_torques: Vec::new(),
     })
 }
 
@@ -623,35 +617,6 @@ struct DynamicParts {
     springs: Vec<SpringDof>,
 }
 
-/// The muscle motor of one anatomical dof (docs/model.md, "Muscle actuation"): a
-/// `MotorModel::ForceBased` motor on the dof's revolute link with stiffness `k_m = c k` and no
-/// damping, whose target is re-set before every step so that it applies the elastic share
-/// `c k (q - q_b)` of the feed-forward torque: target `= coord + sign (q - q_b)` in the tree
-/// coordinate. The damping share `c b q'` acts through the multibody's implicit damping.
-#[derive(Clone, Copy, Debug)]
-struct MuscleMotor {
-    /// Index into `DynamicParts::springs` (the same dof).
-    spring: usize,
-    /// The joint's `muscle_feed_forward` fraction c.
-    fraction: f64,
-    /// Eq. 6 damping b of the dof, N m s/rad.
-    damping: f64,
-    /// Motor stiffness `c k`, N m/rad.
-    stiffness: f64,
-    /// The target set before the current step (tree coordinate, rad).
-    target: f64,
-}
-
-/// The torque a muscle motor applied over the last step, N m on the anatomical dof, from its
-/// impulse. rapier does not write back the impulses of a multibody's internal constraints
-/// (`GenericJointConstraint::writeback_impulses`), so the impulse is taken from the motor row the
-/// solver converged to: with stiffness `k_m`, no damping and target `x`, the row
-/// `lambda (1 / (dt^2 k_m)) = (coord - x) / dt + v+` gives `-lambda / dt = k_m (x - coord - dt v+)`,
-/// i.e. `k_m (x - coord+)` with `coord+` the coordinate after the step.
-fn motor_torque(m: &MuscleMotor, spring: &SpringDof, coord_after: f64) -> f64 {
-    spring.sign * m.stiffness * (m.target - coord_after)
-}
-
 #[derive(Clone, Copy, Debug)]
 struct SpringDof {
     link: usize,
@@ -663,8 +628,6 @@ struct SpringDof {
     /// False for spherical joints' dof: their coordinates are not the anatomical angles, the
     /// spring acts on the integrated angular velocity about each parent-frame axis.
     exact: bool,
-    /// Index of the anatomical dof (the astronaut's coordinate order).
-    anat: usize,
 }
 
 fn run_dynamic(
@@ -757,30 +720,16 @@ fn run_dynamic(
                     bias,
                     limits: j.limits[d],
                     exact: !spherical,
-                    anat: rj.anat_offset + d,
                 });
             }
         }
     }
     {
         let mb = rig.multibody_mut(&mut world.multibody_joints);
-        // Damping per generalised dof: each dof belongs to exactly one anatomical joint. On a
-        // revolute-chain dof with muscles, the muscles' damping share `+c b q'` is folded in here
-        // (`(1 - c) b`, implicit like eq. 6's): a ForceBased motor cannot apply it, since its
-        // row adds the implicit damping `k_m dt + b_m > 0` whatever its gains, and an explicit
-        // cancellation would act as an added inertia `c b dt` (0.04 kg m^2 at 2 ms, ten times a
-        // hand's). The motors carry the elastic share.
+        // Damping per generalised dof: each dof belongs to exactly one anatomical joint.
         let mut damping = DVector::zeros(mb.ndofs());
         for rj in &rig.joints {
-            let j = &a.joints[rj.joint_idx];
-            let spherical =
-                rj.kind == JointKind::Ball && options.ball_model == BallJointModel::Spherical;
-            let c = if spherical {
-                0.0
-            } else {
-                j.muscle_feed_forward
-            };
-            let b = (1.0 - c) * j.damping;
+            let b = a.joints[rj.joint_idx].damping;
             for l in &rj.links {
                 let link = mb.link(*l).expect("link");
                 let id = link.assembly_id();
@@ -791,10 +740,6 @@ fn run_dynamic(
         }
         mb.damping_mut().copy_from(&damping);
     }
-    // Muscles as rapier motors and the anatomical range of motion as rapier limits, on the
-    // revolute-chain dof (whose coordinates are the anatomical angles; a spherical joint's are
-    // not, so it gets neither).
-    let mut motors = build_motors_and_limits(&mut world, &rig, a, &springs);
     let parts = DynamicParts {
         rig,
         welds,
@@ -817,9 +762,6 @@ fn run_dynamic(
     let mut prev_qdot: Option<Vec<f64>> = None;
     let mut watch = CaptureWatch::new(&scenario.contact);
     let mut capture_lost = None;
-    // Per sample: the motors' torques over the step that starts at it (anatomical order, N m).
-    let mut motor_torques: Vec<Vec<f64>> = Vec::with_capacity(n_steps / every + 2);
-    let mut pending_motor: Option<usize> = None;
     for step in 0..=n_steps {
         let time = step as f64 * options.dt;
         let bar = motion(&world.bodies, tb.bar);
@@ -832,25 +774,11 @@ fn run_dynamic(
             let received = scenario.bar.mass * (bar.velocity - v_before) / options.dt - f_contact;
             traj.samples[i].hand.received = received;
         }
-        if let Some(i) = pending_motor.take() {
-            // The torques the motors applied over the step that just ended.
-            let mb = parts.rig.multibody(&world.multibody_joints);
-            let rates = parts.rig.anatomical_rates(mb);
-            let mut tau = vec![0.0; a.n_dof()];
-            for m in &motors {
-                let sp = &parts.springs[m.spring];
-                let coord = mb.link(sp.link).expect("link").joint.coords()[sp.axis];
-                // The motor's impulse plus the damping share folded into the joint damping.
-                tau[sp.anat] = motor_torque(m, sp, coord) + m.fraction * m.damping * rates[sp.anat];
-            }
-            motor_torques[i] = tau;
-        }
         if capture_lost.is_some() {
             // The sample at the loss has its received force: the attempt is over.
             break;
         }
         update_springs(&mut world, &parts, a.k_stop);
-        update_motors(&mut world, &parts, &mut motors, options.dt);
         let (mid, mid_v) = shoulder_midpoint(&world, &parts);
         let (radius, gate, diff) = ring_geometry(scenario, &world, &tb, options, &bar, &sat);
         let f = gated_forces(scenario, time, &bar, &sat, &mid, &mid_v, radius, gate);
@@ -884,9 +812,6 @@ fn run_dynamic(
             ));
             let c = f.contact_on_bar(&bar.state());
             pending = Some((traj.samples.len() - 1, c.force, bar.velocity));
-            // NaN until the step from this sample has run (the run's last sample has none).
-            motor_torques.push(vec![f64::NAN; a.n_dof()]);
-            pending_motor = Some(traj.samples.len() - 1);
             capture_lost = watch.observe(time, [(&f.left).into(), (&f.right).into()]);
         }
         if step == n_steps {
@@ -927,98 +852,7 @@ fn run_dynamic(
         ik_failures: 0,
         ik_iterations: 0,
         capture_lost,
-        motor_torques,
     })
-}
-
-/// The rapier joint axis of a spatial index (3, 4, 5: the angular axes).
-fn joint_axis(i: usize) -> JointAxis {
-    match i {
-        0 => JointAxis::LinX,
-        1 => JointAxis::LinY,
-        2 => JointAxis::LinZ,
-        3 => JointAxis::AngX,
-        4 => JointAxis::AngY,
-        _ => JointAxis::AngZ,
-    }
-}
-
-/// Sets the hard limit (the eq. 7 onset widened by `astronaut.hard_limit_margin`, when present)
-/// and the muscle motor (`MotorModel::ForceBased`, for a dof whose `muscle_feed_forward` is > 0)
-/// on every revolute-chain dof; returns the motors.
-fn build_motors_and_limits(
-    world: &mut PhysicsWorld,
-    rig: &Rig,
-    a: &scenario::Astronaut,
-    springs: &[SpringDof],
-) -> Vec<MuscleMotor> {
-    let per_dof = |f: fn(&scenario::Joint) -> f64| -> Vec<f64> {
-        a.joints
-            .iter()
-            .flat_map(|j| std::iter::repeat_n(f(j), j.kind.n_dof()))
-            .collect()
-    };
-    let fractions = per_dof(|j| j.muscle_feed_forward);
-    let dampings = per_dof(|j| j.damping);
-    let mb = rig.multibody_mut(&mut world.multibody_joints);
-    let mut motors = Vec::new();
-    for (i, s) in springs.iter().enumerate() {
-        if !s.exact {
-            continue;
-        }
-        let data = &mut mb.link_mut(s.link).expect("link").joint.data;
-        let axis = joint_axis(s.axis);
-        if let Some(margin) = a.hard_limit_margin {
-            // Tree coordinate = sign * anatomical angle.
-            let (lo, hi) = (s.limits.0 - margin, s.limits.1 + margin);
-            let (tlo, thi) = if s.sign > 0.0 { (lo, hi) } else { (-hi, -lo) };
-            data.set_limits(axis, [tlo, thi]);
-        }
-        let c = fractions[s.anat];
-        if c > 0.0 {
-            data.set_motor_model(axis, MotorModel::ForceBased);
-            data.set_motor_max_force(axis, f64::INFINITY);
-            motors.push(MuscleMotor {
-                spring: i,
-                fraction: c,
-                damping: dampings[s.anat],
-                stiffness: c * s.k,
-                target: 0.0,
-            });
-        }
-    }
-    motors
-}
-
-/// Re-targets every muscle motor for the coming step. With stiffness `k_m = c k`, no damping and
-/// target `x`, the motor applies `k_m (x - coord - dt v+)` (its spring acts at the step's end,
-/// `v+` the rate after the step), and rapier's implicit eq. 6 spring `-k (coord + dt v+ - q_b)`:
-/// the target `x = coord + sign c (q - q_b) + (k + k_m) dt v / k_m`, with `v` the rate at the
-/// step's start, makes their elastic sum `(1 - c)(-k (q - q_b))` up to `(k + k_m) dt (v - v+)`, an
-/// added inertia `(k + k_m) dt^2` (3e-4 kg m^2 for the arms at 2 ms). Without that rate term the
-/// sum would carry the damping `(k + k_m) dt` (0.16 N m s/rad), which delays the dynamic
-/// coupling's first contact by 36 ms at 2 ms (measured) once the arms' own damping is cancelled.
-fn update_motors(
-    world: &mut PhysicsWorld,
-    parts: &DynamicParts,
-    motors: &mut [MuscleMotor],
-    dt: f64,
-) {
-    let mb = parts.rig.multibody_mut(&mut world.multibody_joints);
-    let velocities = mb.generalized_velocity().clone_owned();
-    for m in motors.iter_mut() {
-        let s = &parts.springs[m.spring];
-        let link = mb.link_mut(s.link).expect("link");
-        let coord = link.joint.coords()[s.axis];
-        let rate = velocities[link.assembly_id()];
-        let q = s.sign * coord;
-        m.target = coord
-            + s.sign * m.fraction * s.k * (q - s.bias) / m.stiffness
-            + (s.k + m.stiffness) * dt * rate / m.stiffness;
-        link.joint
-            .data
-            .set_motor(joint_axis(s.axis), m.target, 0.0, m.stiffness, 0.0);
-    }
 }
 
 /// Position in the revolute chain and sign of anatomical dof `d` (see `astronaut`).

@@ -9,11 +9,9 @@ const ASSET: &str = include_str!("../../../assets/sts49.json");
 /// Equal and opposite forces at one point and rapier's symplectic Euler: momentum is exact up to
 /// round-off summed over 4000 steps.
 const TOL_MOMENTUM_REL: f64 = 1e-12;
-/// Loop-closure error of the impulse joints over the first second of the dynamic run (measured at
-/// 1 ms, 1 iteration: 3.6e-4 m with revolute-chain balls, whose arm muscles cancel eq. 6 so the
-/// undamped arms load the welds harder; 1.5e-6 m before the muscles; 1.0e-5 m with spherical
-/// ones, which have no muscles).
-const TOL_DYNAMIC_DRIFT: f64 = 1e-3;
+/// Loop-closure error of the impulse joints over the dynamic run (measured at 1 ms, 1 iteration:
+/// 1.5e-6 m with revolute-chain balls, 1.0e-5 m with spherical ones).
+const TOL_DYNAMIC_DRIFT: f64 = 5e-5;
 /// Parry (faceted ring, narrow-phase gate) vs analytic circle while the lip is inside the guide:
 /// the faceting error is 0.1 mm, 0.1 N of normal force at K_n = 1000 N/m.
 const TOL_GEOMETRY_CONTACT_TIME: f64 = 5e-3;

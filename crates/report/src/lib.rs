@@ -1,6 +1,5 @@
 #![doc = include_str!("../README.md")]
 
-pub mod actuation;
 pub mod comparison;
 pub mod intervals;
 pub mod joints;
@@ -10,7 +9,6 @@ pub mod series;
 pub mod summary;
 pub mod trajectory_comparison;
 
-pub use actuation::ActuationSummary;
 pub use comparison::{compare, BudgetConstants, Comparison, MomentumBudget, Ours, Row};
 pub use intervals::{contact_span, positive_intervals, trapezoid, union, ContactSpan, Interval};
 pub use joints::JointGroups;

@@ -243,24 +243,6 @@ pub fn run(args: RunArgs) -> Result<()> {
             "hand force (dynamic coupling): mean commanded F_Hn {commanded:.2} N, mean force the bar \
              receives along the push {received:.2} N (the rest moves the astronaut's own body)"
         );
-        let groups = report::JointGroups::from_astronaut(&s.astronaut);
-        if let Some(a) = report::ActuationSummary::from_trajectory(&engine_run.trajectory, &groups)
-        {
-            let _ = writeln!(
-                text,
-                "actuation over force-carrying contact ({} samples): received / commanded {:.3}, \
-                 RMS |received - commanded| {:.2} N; arm extension {:.3} -> max {:.3} m (R {:.2} m); \
-                 lower body and torso within {:.2} deg ({})",
-                a.samples_in_contact,
-                a.received_over_commanded,
-                a.rms_error,
-                a.e_initial,
-                a.e_max,
-                s.hand.reach,
-                a.lower_body_max_deviation.to_degrees(),
-                a.lower_body_max_dof
-            );
-        }
     }
     emit(&text)?;
     text.clear();

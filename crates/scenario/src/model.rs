@@ -180,11 +180,6 @@ pub struct Joint {
     /// the inverse kinematics minimises `1/2 sum w_j k_j (q_j - q_b,j)^2` (plus the stops), so a
     /// heavier joint moves less. It picks a posture only; the joint torques use `stiffness`.
     pub posture_weight: f64,
-    /// Fraction `c` of eq. 6's elastic torque that the astronaut's muscles cancel in the dynamic
-    /// coupling (`astronaut.muscle_feed_forward`, 0 = passive joint, 1 = the muscles hold any
-    /// posture): the muscle torque `+c k (q - q_b)` adds to the passive torques, whose damping and
-    /// eq. 7 stops act in full.
-    pub muscle_feed_forward: f64,
 }
 
 /// The astronaut: 12 segments, 13 joints, 31 dof.
@@ -196,10 +191,6 @@ pub struct Astronaut {
     pub joints: Vec<Joint>,
     /// Eq. 7 stop stiffness k_l, N m/rad.
     pub k_stop: f64,
-    /// How far beyond each eq. 7 stop onset the hard joint limit lies, rad
-    /// (`astronaut.hard_limit_margin`; `None`: no hard limit). Only rapier's dynamic coupling
-    /// builds it (as rapier joint limits).
-    pub hard_limit_margin: Option<f64>,
     /// Mid-palm point in the hand frame, m (the point that holds the wheel rim).
     pub palm_in_hand: Vector3<f64>,
     /// The right foot (`r_foot`), distal to the right ankle: frame at the ankle centre, axes of a
@@ -417,8 +408,6 @@ pub struct Hand {
 pub struct Initial {
     /// Distance from the v-guide apexes to the ring plane at t = 0, m (>= 0).
     pub gap: f64,
-    /// The same distance for the dynamic coupling, m (>= 0; `initial.gap_dynamic`, absent: `gap`).
-    pub gap_dynamic: f64,
     /// Satellite CoM velocity, world, m/s.
     pub satellite_velocity: Vector3<f64>,
     /// Satellite angular velocity about body y and z at t = 0, rad/s.
@@ -428,15 +417,6 @@ pub struct Initial {
 }
 
 impl Scenario {
-    /// The initial gap of a coupling, m: `initial.gap` for the kinematic one, `initial.gap_dynamic`
-    /// for the dynamic one.
-    pub fn gap_for(&self, coupling: Coupling) -> f64 {
-        match coupling {
-            Coupling::Kinematic => self.initial.gap,
-            Coupling::Dynamic => self.initial.gap_dynamic,
-        }
-    }
-
     /// Initial satellite angular velocity in its body frame, rad/s: (spin, transverse y, z).
     pub fn satellite_initial_omega_body(&self) -> Vector3<f64> {
         Vector3::new(

@@ -195,12 +195,6 @@ pub struct RawAstronaut {
     /// Optional posture-rule weights per joint type (absent: 1 for every joint).
     #[serde(default)]
     pub posture_weights: Option<Quantity<BTreeMap<String, f64>>>,
-    /// Optional muscle feed-forward fraction per joint type (absent: 0 for every joint).
-    #[serde(default)]
-    pub muscle_feed_forward: Option<Quantity<BTreeMap<String, f64>>>,
-    /// Optional margin of the hard joint limit beyond the eq. 7 stop onset (absent: no hard limit).
-    #[serde(default)]
-    pub hard_limit_margin: Option<Quantity<f64>>,
     pub joints: BTreeMap<String, RawJoint>,
 }
 
@@ -208,9 +202,6 @@ pub struct RawAstronaut {
 #[serde(deny_unknown_fields)]
 pub struct RawInitial {
     pub gap: Quantity<f64>,
-    /// Optional gap of the dynamic coupling (absent: `gap`).
-    #[serde(default)]
-    pub gap_dynamic: Option<Quantity<f64>>,
     pub satellite_velocity: Quantity<[f64; 3]>,
     pub satellite_transverse_rates: Quantity<[f64; 2]>,
     pub bar_velocity: Quantity<[f64; 3]>,

@@ -362,14 +362,8 @@ pub(crate) fn validate(raw: &RawScenario, origin: &str) -> Result<Scenario, Scen
     let rates = &i.satellite_transverse_rates;
     let rates_factor = cx.unit(rates, "initial.satellite_transverse_rates", "deg/s")?;
     cx.finite("initial.satellite_transverse_rates", &rates.value)?;
-    let gap = cx.scalar(&i.gap, "initial.gap", "m", NonNegative)?;
-    let gap_dynamic = match &i.gap_dynamic {
-        None => gap,
-        Some(g) => cx.scalar(g, "initial.gap_dynamic", "m", NonNegative)?,
-    };
     let initial = Initial {
-        gap,
-        gap_dynamic,
+        gap: cx.scalar(&i.gap, "initial.gap", "m", NonNegative)?,
         satellite_velocity: cx.vec3(&i.satellite_velocity, "initial.satellite_velocity", "m/s")?,
         satellite_transverse_rates: [rates.value[0] * rates_factor, rates.value[1] * rates_factor],
         bar_velocity: cx.vec3(&i.bar_velocity, "initial.bar_velocity", "m/s")?,
@@ -699,32 +693,6 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
         }
     };
 
-    // Muscle feed-forward fractions per joint type (absent: 0, the passive joint of eq. 6).
-    let muscle_feed_forward = match &a.muscle_feed_forward {
-        None => None,
-        Some(w) => {
-            cx.unit(w, "astronaut.muscle_feed_forward", "1")?;
-            for (name, value) in &w.value {
-                let path = format!("astronaut.muscle_feed_forward.{name}");
-                if !JOINT_TYPES.contains(&name.as_str()) {
-                    return Err(cx.structure_err(
-                        &path,
-                        format!("unknown joint `{name}` (known: {})", JOINT_TYPES.join(", ")),
-                    ));
-                }
-                cx.finite(&path, &[*value])?;
-                if !(0.0..=1.0).contains(value) {
-                    return Err(cx.value_err(&path, fmt_num(*value), "must be in [0, 1]"));
-                }
-            }
-            Some(&w.value)
-        }
-    };
-    let hard_limit_margin = match &a.hard_limit_margin {
-        None => None,
-        Some(m) => Some(cx.scalar(m, "astronaut.hard_limit_margin", "deg", Positive)?),
-    };
-
     // Table 1 joint types must be exactly the seven known ones.
     for name in a.joints.keys() {
         if !JOINT_TYPES.contains(&name.as_str()) {
@@ -973,9 +941,6 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
             posture_weight: posture_weights
                 .and_then(|w| w.get(ty).copied())
                 .unwrap_or(1.0),
-            muscle_feed_forward: muscle_feed_forward
-                .and_then(|w| w.get(ty).copied())
-                .unwrap_or(0.0),
         });
     }
     debug_assert!(joints.iter().zip(JOINT_NAMES).all(|(j, n)| j.name == n));
@@ -984,7 +949,6 @@ fn astronaut(cx: &Ctx, a: &RawAstronaut) -> Result<Astronaut, ScenarioError> {
         segments,
         joints,
         k_stop,
-        hard_limit_margin,
         palm_in_hand: down(l_h),
         right_foot: Segment {
             name: "r_foot".to_string(),

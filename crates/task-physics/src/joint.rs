@@ -62,45 +62,6 @@ pub fn passive_torques(astronaut: &Astronaut, q: &[f64], q_rate: &[f64], tau: &m
     }
 }
 
-/// The muscles' feed-forward torques of the dynamic coupling: `+c_j k_j (q_j - q_b)` per dof,
-/// with `c_j` = the joint's `muscle_feed_forward` fraction (docs/model.md, "Muscle actuation"). It
-/// cancels that fraction of eq. 6's elastic torque, so a joint with `c = 1` holds any posture while
-/// its damping and eq. 7 stops still act; `c = 0` leaves the joint passive.
-///
-/// `q` and `tau` have `astronaut.n_dof()` entries (rad, N m); `tau` is overwritten.
-///
-/// # Panics
-/// If a slice has the wrong length (an internal invariant: callers size them from the model).
-pub fn muscle_feed_forward_torques(
-    astronaut: &Astronaut,
-    q: &[f64],
-    q_rate: &[f64],
-    tau: &mut [f64],
-) {
-    let n = astronaut.n_dof();
-    assert!(
-        q.len() == n && q_rate.len() == n && tau.len() == n,
-        "muscle_feed_forward_torques: expected {n} coordinates, got q {}, q_rate {}, tau {}",
-        q.len(),
-        q_rate.len(),
-        tau.len()
-    );
-    let mut i = 0;
-    for joint in &astronaut.joints {
-        for k in 0..joint.kind.n_dof() {
-            tau[i] = -joint.muscle_feed_forward
-                * pd_torque(
-                    joint.stiffness,
-                    joint.damping,
-                    q[i],
-                    joint.bias[k],
-                    q_rate[i],
-                );
-            i += 1;
-        }
-    }
-}
-
 /// Stiffness weight of each dof (k_j, N m/rad) in coordinate order, for the stiffness-weighted
 /// redundancy resolution of the inverse kinematics and the inverse-dynamics leg loop.
 pub fn stiffness_weights(astronaut: &Astronaut) -> Vec<f64> {

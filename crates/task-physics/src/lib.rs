@@ -18,9 +18,7 @@ pub use hand::{
     arm_extension, counter_rotary_forces, hand_forces, normal_push, push_ramp, HandForces,
 };
 pub use initial::initial_bodies;
-pub use joint::{
-    muscle_feed_forward_torques, passive_torques, pd_torque, stiffness_weights, stop_torque,
-};
+pub use joint::{passive_torques, pd_torque, stiffness_weights, stop_torque};
 pub use task::{task_forces, task_forces_on, ContactRing, ExactRing, TaskForces, Wrench};
 pub use trajectory::{ContactSample, HandSample, Sample, Trajectory, TrajectoryError, WriteError};
 

@@ -11,8 +11,7 @@ use multibody::{Model, SpatialForce, Workspace};
 use nalgebra::{DMatrix, DVector, Matrix3, Unit, Vector3};
 use scenario::Scenario;
 use task_physics::{
-    arm_extension, contact_force, hand_forces, muscle_feed_forward_torques, passive_torques,
-    BodyState, ContactForce, HandForces,
+    arm_extension, contact_force, hand_forces, passive_torques, BodyState, ContactForce, HandForces,
 };
 
 /// The task forces of the last evaluation (for the recorder).
@@ -49,8 +48,6 @@ pub(crate) struct Sts49Forcing<'s> {
     angles: Vec<f64>,
     rates: Vec<f64>,
     tau_angles: Vec<f64>,
-    /// The muscles' feed-forward torques on the anatomical angles at the last evaluation, N m.
-    pub tau_muscle: Vec<f64>,
     /// `E^-1` of each ball at the last evaluation (identity for hinges, unused).
     e_inv: Vec<Matrix3<f64>>,
     /// Forces of the last evaluation.
@@ -84,7 +81,6 @@ impl<'s> Sts49Forcing<'s> {
             angles: vec![0.0; n],
             rates: vec![0.0; n],
             tau_angles: vec![0.0; n],
-            tau_muscle: vec![0.0; n],
             last: None,
         })
     }
@@ -196,17 +192,6 @@ impl Forcing for Sts49Forcing<'_> {
             &self.rates,
             &mut self.tau_angles,
         );
-        // The muscles' feed-forward share (docs/model.md, "Muscle actuation"): `+c k (q - q_b)`
-        // on the same angles, so the joints with c = 1 carry the reach without resisting it.
-        muscle_feed_forward_torques(
-            &scn.astronaut,
-            &self.angles,
-            &self.rates,
-            &mut self.tau_muscle,
-        );
-        for (t, m) in self.tau_angles.iter_mut().zip(&self.tau_muscle) {
-            *t += m;
-        }
         for (k, j) in self.joints.iter().enumerate() {
             if j.ball {
                 let ta = Vector3::new(
@@ -292,9 +277,8 @@ impl Forcing for Sts49Forcing<'_> {
         });
     }
 
-    /// `D = -d tau / d v` of eq. 6's damping less the muscles' share: `(1 - c) b` on a hinge,
-    /// `(1 - c) b E^-T E^-1` on a ball (the rates are `E^-1 omega`, the torques map back by
-    /// `E^-T`); the stops have no damping.
+    /// `D = -d tau / d v` of eq. 6's damping: `b` on a hinge, `b E^-T E^-1` on a ball (the rates
+    /// are `E^-1 omega`, the torques map back by `E^-T`); the stops have no damping.
     fn damping(
         &mut self,
         _model: &Model,
@@ -304,9 +288,7 @@ impl Forcing for Sts49Forcing<'_> {
     ) -> bool {
         self.read_angles(q.as_slice(), v.as_slice());
         for (k, j) in self.joints.iter().enumerate() {
-            // The muscles cancel the fraction c of it (`muscle_feed_forward_torques`).
-            let joint = &self.scn.astronaut.joints[k];
-            let b = (1.0 - joint.muscle_feed_forward) * joint.damping;
+            let b = self.scn.astronaut.joints[k].damping;
             if j.ball {
                 let block = self.e_inv[k].transpose() * self.e_inv[k] * b;
                 for r in 0..3 {

@@ -85,7 +85,7 @@ pub(crate) fn initial_state(
     // front of the v-guide apexes (both apexes share their x in the bar frame).
     let apex = world_from_bar.transform_point(&scn.bar.guide_left_body);
     let wheel = world_from_bar.transform_point(&scn.bar.wheel_centre_body);
-    let ring_plane_x = apex.x + scn.gap_for(scenario::Coupling::Dynamic);
+    let ring_plane_x = apex.x + scn.initial.gap;
     let c = scn.satellite.ring.centre_body;
     let sat_pos = Vector3::new(ring_plane_x - c.x, wheel.y - c.y, wheel.z - c.z);
     let iq_sat = model.bodies[sat].idx_q;

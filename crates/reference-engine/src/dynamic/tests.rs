@@ -104,16 +104,7 @@ fn closure_holds_and_ros2_converges_to_dopri5_over_the_8_s_run() {
         r10.max_closure_position,
     );
     assert_eq!(reference.nv, 43);
-    // The run ends at the scenario's duration or at the output instant that saw the capture lost.
-    match &reference.capture_lost {
-        None => assert!((last.t - scn.sim.duration).abs() < 1e-12),
-        Some(l) => assert!(
-            last.t >= l.time && last.t - l.time <= scn.sim.output_interval + 1e-12,
-            "last sample {} s, loss {} s",
-            last.t,
-            l.time
-        ),
-    }
+    assert!((last.t - scn.sim.duration).abs() < 1e-12);
     assert!(
         e_bar(&default) < TOL_DEFAULT_BAR,
         "default integrator: bar off by {} m",
@@ -207,9 +198,14 @@ fn bar_and_satellite_obey_newton_with_the_recorded_forces() {
     }
     eprintln!("Newton check: max error {max_err:.2e} N s over {checked} samples");
     assert!(checked > 100);
-    // The astronaut pushes the bar toward the satellite (+x) through the welds.
+    // The astronaut pushes the bar toward the satellite (+x), but the bar receives less than the
+    // commanded push: the body's own inertia and springs take part of it.
     let mid = &s[s.len() / 2];
-    assert!(mid.hand.received.x > 0.0, "{:?}", mid.hand);
+    assert!(
+        mid.hand.received.x > 0.0 && mid.hand.received.x < mid.hand.push.x,
+        "{:?}",
+        mid.hand
+    );
 }
 
 #[test]
