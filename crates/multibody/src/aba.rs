@@ -119,7 +119,7 @@ pub fn try_aba<'w>(
                 // Relative to the articulated inertia's rotational block: an Euler chain at
                 // gimbal lock leaves round-off (~1e-17 of it) rather than an exact zero here.
                 let scale = ia.fixed_view::<3, 3>(0, 0).amax();
-                if !(d > MIN_RELATIVE_JOINT_INERTIA * scale) {
+                if d.is_nan() || d <= MIN_RELATIVE_JOINT_INERTIA * scale {
                     return Err(singular(&b.name));
                 }
                 let d_inv = 1.0 / d;
@@ -211,7 +211,7 @@ fn invert_spd(d: &Matrix6<f64>, nv: usize) -> Option<Matrix6<f64>> {
     let mut out = Matrix6::zeros();
     match nv {
         1 => {
-            if !(d[(0, 0)] > 0.0) {
+            if d[(0, 0)].is_nan() || d[(0, 0)] <= 0.0 {
                 return None;
             }
             out[(0, 0)] = 1.0 / d[(0, 0)];

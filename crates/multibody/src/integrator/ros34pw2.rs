@@ -28,8 +28,11 @@ use super::{
 };
 
 /// Coefficients of ROS34PW2 as published (Rang & Angermann 2005): `gamma`, `alpha_ij`,
-/// `gamma_ij` (the off-diagonal `Gamma`), `b`, `bhat`.
+/// `gamma_ij` (the off-diagonal `Gamma`), `b`, `bhat`. They are written with the digits the paper
+/// prints, more than an f64 holds (the compiler rounds them correctly).
+#[allow(clippy::excessive_precision)]
 const GAMMA: f64 = 0.435_866_521_508_459_00;
+#[allow(clippy::excessive_precision)]
 const ALPHA: [[f64; 4]; 4] = [
     [0.0, 0.0, 0.0, 0.0],
     [0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
@@ -41,6 +44,7 @@ const ALPHA: [[f64; 4]; 4] = [
     ],
     [0.0, 0.0, 1.0, 0.0],
 ];
+#[allow(clippy::excessive_precision)]
 const GAMMA_IJ: [[f64; 4]; 4] = [
     [0.0, 0.0, 0.0, 0.0],
     [-0.871_733_043_016_918_01, 0.0, 0.0, 0.0],
@@ -57,12 +61,14 @@ const GAMMA_IJ: [[f64; 4]; 4] = [
         0.0,
     ],
 ];
+#[allow(clippy::excessive_precision)]
 const B: [f64; 4] = [
     0.242_123_807_060_953_46,
     -1.223_250_583_904_514_7,
     1.545_260_255_335_102_14,
     0.435_866_521_508_459_00,
 ];
+#[allow(clippy::excessive_precision)]
 const BHAT: [f64; 4] = [
     0.378_109_031_458_193_69,
     -0.096_042_292_212_423_178,
