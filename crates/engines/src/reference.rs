@@ -48,7 +48,7 @@ fn simulate_dynamic(
     opts: &SimOptions,
     progress: &mut dyn FnMut(f64),
 ) -> Result<EngineRun> {
-    use reference_engine::dynamic::{self, DynamicIntegrator, DynamicOptions};
+    use reference_engine::dynamic::{self, DynamicOptions};
     let o = match opts.integrator {
         Some(kind) => {
             let mut with = s.clone();

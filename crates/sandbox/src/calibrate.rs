@@ -431,17 +431,20 @@ pub fn report_text(r: &Report, wall: f64) -> String {
     t
 }
 
+/// The best constant of the one-constant fit, as the search over constants keeps it.
+type OneConstantBest = (String, f64, f64, Outcome, f64);
+
 /// The one-constant-at-a-time fit of the final velocity and spin-down alone: the calibrated text
 /// and the fit.
 fn one_constant_fit(
     text_gap: &str,
     origin: &str,
     published: &Published,
-) -> Result<(String, (String, f64, f64, Outcome, f64))> {
+) -> Result<(String, OneConstantBest)> {
     let v_pub = published.number("satellite final X velocity")?;
     let spin_pub = published.number("satellite initial spin (roll) rate")?
         - published.number("satellite final spin (roll) rate")?;
-    let mut best: Option<(String, f64, f64, Outcome, f64)> = None;
+    let mut best: Option<OneConstantBest> = None;
     println!();
     println!(
         "(3) one constant at a time, final velocity and spin-down only:\n{:<18} {:>12} {:>12} {:>14} {:>14} {:>10}",

@@ -5,7 +5,7 @@ use thiserror::Error;
 /// Longest echo of an offending value in a message, characters.
 pub const ECHO_CHARS: usize = 200;
 
-/// `text` cut to [`ECHO_CHARS`] characters, saying how long it was.
+/// `text` cut to `ECHO_CHARS` (200) characters, saying how long it was.
 fn cut(text: &str) -> String {
     match text.char_indices().nth(ECHO_CHARS) {
         None => text.to_string(),
@@ -32,7 +32,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A well-formed value that is physically or logically invalid. The value is echoed cut to
-    /// [`ECHO_CHARS`] characters (a million-element list is not repeated back).
+    /// `ECHO_CHARS` (200) characters (a million-element list is not repeated back).
     #[error("{origin}: `{path}` = {}: {problem}", cut(value))]
     Value {
         /// Name of the text's source (usually its file path).

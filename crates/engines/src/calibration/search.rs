@@ -238,15 +238,15 @@ pub fn nelder_mead(
         }
         // Shrink toward the best vertex.
         let best_u = simplex[0].u.clone();
-        for i in 1..=n {
+        for vertex in simplex.iter_mut().take(n + 1).skip(1) {
             if evaluations() >= max_evaluations {
                 break;
             }
-            let mut u = simplex[i].u.clone();
+            let mut u = vertex.u.clone();
             for &k in &free {
                 u[k] = best_u[k] + 0.5 * (u[k] - best_u[k]);
             }
-            simplex[i] = eval(&u);
+            *vertex = eval(&u);
         }
     }
     order(&mut simplex);
