@@ -8,6 +8,8 @@
 //! sets `EVA_BROWSER=required`, with which a missing browser fails the tests; without it they say
 //! on stderr that no browser was found and check nothing.
 
+mod common;
+use common::{scratch, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -41,26 +43,6 @@ fn workspace() -> PathBuf {
         .join("../..")
         .canonicalize()
         .expect("workspace root")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("browser")
-        .join(name);
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).expect("remove old scratch directory");
-    }
-    std::fs::create_dir_all(&dir).expect("create scratch directory");
-    dir
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "status {}\nstdout:\n{}\nstderr:\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 /// The browser to use, or `None` (after saying so) when there is none and none is required.
@@ -189,7 +171,7 @@ fn names(v: &serde_json::Value) -> Vec<String> {
 #[test]
 fn run_replay_opens_in_chromium_at_one_second() {
     let Some(browser) = browser() else { return };
-    let dir = scratch("run");
+    let dir = scratch("browser", "run");
     let run_dir = dir.join("kinematic");
     sandbox(&[
         "run",
@@ -230,7 +212,7 @@ fn run_replay_opens_in_chromium_at_one_second() {
 #[test]
 fn two_runs_overlay_in_chromium() {
     let Some(browser) = browser() else { return };
-    let dir = scratch("overlay");
+    let dir = scratch("browser", "overlay");
     let a = dir.join("kinematic");
     let b = dir.join("dynamic");
     for (out, coupling) in [(&a, "kinematic"), (&b, "dynamic")] {

@@ -7,10 +7,12 @@
 //! tests do not submit anything (a machine without Slurm, or a login node whose queue may take
 //! hours) and say so on stderr, past the test harness's output capture.
 
+mod common;
+use common::{scratch, text};
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 use std::sync::Once;
 use std::thread::sleep;
 use std::time::{Duration, Instant};
@@ -37,27 +39,6 @@ fn workspace() -> PathBuf {
 
 fn sandbox() -> &'static str {
     env!("CARGO_BIN_EXE_sandbox")
-}
-
-/// A fresh scratch directory for one test, under Cargo's per-target temporary directory.
-fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("slurm")
-        .join(name);
-    if dir.exists() {
-        std::fs::remove_dir_all(&dir).expect("remove old scratch directory");
-    }
-    std::fs::create_dir_all(&dir).expect("create scratch directory");
-    dir
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "status {}\nstdout:\n{}\nstderr:\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
 }
 
 /// The tail of every log of the local cluster (`EVA_SLURM_DIR/log`), and what `sinfo` says.
@@ -280,7 +261,7 @@ fn assert_same_bytes(merged: &Path, unsharded: &Path) {
 #[test]
 fn array_with_a_cancelled_task_resumed_merges_to_the_unsharded_bytes() {
     let Some(()) = cluster() else { return };
-    let dir = scratch("cancel_resume");
+    let dir = scratch("slurm", "cancel_resume");
     let (shards, logs, merged) = (dir.join("shards"), dir.join("logs"), dir.join("merged"));
     std::fs::create_dir_all(&logs).expect("create log directory");
     let reference = dir.join("unsharded");
@@ -366,7 +347,7 @@ fn array_with_a_cancelled_task_resumed_merges_to_the_unsharded_bytes() {
 #[test]
 fn merge_as_a_dependent_job_matches_the_unsharded_bytes() {
     let Some(()) = cluster() else { return };
-    let dir = scratch("dependent_merge");
+    let dir = scratch("slurm", "dependent_merge");
     let (shards, logs, merged) = (dir.join("shards"), dir.join("logs"), dir.join("merged"));
     std::fs::create_dir_all(&logs).expect("create log directory");
     let reference = dir.join("unsharded");
